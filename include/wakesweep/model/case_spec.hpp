@@ -1,0 +1,116 @@
+#pragma once
+// The plain description of one case. Field names are the YAML keys (case file schema in
+// docs/case-file.md); values are in the units the key names (deg where it says _deg, SI
+// otherwise). The model converts to radians itself. No YAML, HDF5 or printing here.
+
+#include <optional>
+#include <string>
+
+namespace wakesweep::model {
+
+enum class MotionType { prescribed, aeroelastic };
+enum class WakeModel { free, flat };
+// stage_kutta: Kutta condition at every Runge-Kutta stage, nascent strength varying inside the
+// step (default). fixed_position: the paper's scheme, strengths frozen inside a step.
+enum class SheddingScheme { stage_kutta, fixed_position };
+enum class KernelKind { direct, reference };
+
+struct DampingSpec {
+    double x = 0.0;     // structural damping ratio of lag [-]
+    double z = 0.0;     // structural damping ratio of plunge [-]
+    double alpha = 0.0; // structural damping ratio of pitch [-]
+};
+
+struct EquilibriumSpec {
+    // Elastic equilibrium (zero spring force); each defaults to the initial position.
+    std::optional<double> Hx;        // [m]
+    std::optional<double> Hz;        // [m]
+    std::optional<double> alpha_deg; // [deg]
+};
+
+struct SectionSpec {
+    double chord = 1.0;       // l [m]
+    double sigma = 0.1;       // (pi/4) l^2 rho / m, added-mass ratio, Eq. 29 [-]
+    double mu = 0.05;         // (pi/128) l^4 rho / J_alpha, added-inertia ratio, Eq. 29 [-]
+    double f_x_hz = 12.5;     // uncoupled lag frequency omega_x / 2 pi [Hz]
+    double f_z_hz = 2.5;      // uncoupled plunge frequency omega_z / 2 pi [Hz]
+    double f_alpha_hz = 5.0;  // uncoupled pitch frequency omega_alpha / 2 pi [Hz]
+    DampingSpec damping;      // structural damping ratios
+    EquilibriumSpec equilibrium;
+};
+
+struct FlowSpec {
+    double u_inf = 20.0;   // free-stream speed [m/s]
+    double beta_deg = 0.0; // free-stream direction, counter-clockwise from +x [deg]
+    double rho = 1.225;    // fluid density [kg/m^3]
+};
+
+struct InitialSpec {
+    double Hx = 0.0;            // midchord position, x [m]
+    double Hz = 0.0;            // midchord position, z (up) [m]
+    double alpha_deg = 0.0;     // angle of attack, clockwise (nose up) positive [deg]
+    double Hx_dot = 0.0;        // [m/s]
+    double Hz_dot = 0.0;        // [m/s]
+    double alpha_dot_deg = 0.0; // [deg/s]
+    double Gamma_b = 0.0;       // initial body circulation Gamma_b0, counter-clockwise [m^2/s]
+};
+
+struct PitchSpec {
+    double amplitude_deg = 0.0; // A_alpha [deg]
+    double frequency_hz = 0.0;  // f_alpha [Hz]
+    double phase_deg = 0.0;     // phi_alpha [deg]
+};
+
+struct PlungeSpec {
+    double amplitude = 0.0;    // A_h [m]
+    double frequency_hz = 0.0; // f_h [Hz]
+    double phase_deg = 0.0;    // phi_h [deg]
+};
+
+struct FreeDofs {
+    bool x = true;
+    bool z = true;
+    bool alpha = true;
+};
+
+struct MotionSpec {
+    MotionType type = MotionType::prescribed;
+    InitialSpec initial;
+    // prescribed: alpha(t) = alpha0 + A sin(2 pi f t + phi), Hz(t) = Hz0 + A_h sin(2 pi f_h t + phi_h)
+    PitchSpec pitch;
+    PlungeSpec plunge;
+    FreeDofs free; // aeroelastic: the degrees of freedom that move
+};
+
+struct DivergenceSpec {
+    double max_alpha_deg = 60.0; // |alpha - alpha_e| beyond this ends the case as diverged [deg]
+    double max_H = 10.0;         // |H - H_e| beyond this ends the case as diverged [m]
+};
+
+struct SolverSpec {
+    double dt = 1.0e-3;   // time step [s]
+    double t_end = 1.0;   // final time [s]
+    WakeModel wake = WakeModel::free;
+    double vortex_core = 0.0; // Lamb-Oseen core radius, vortex-vortex terms only; 0 = point [m]
+    SheddingScheme shedding = SheddingScheme::stage_kutta;
+    // delta of zeta* = R (1 + delta); absent = tied to the step (see docs/numerics.md)
+    std::optional<double> shed_offset;
+    DivergenceSpec divergence;
+    KernelKind kernel = KernelKind::direct;
+    int threads = 0; // OpenMP threads of the vortex kernel in this case; 0 = inherit
+};
+
+struct OutputSpec {
+    int history_every = 1; // store every n-th step of the time histories
+    int wake_every = 100;  // store a wake snapshot every n-th step (0 = only the last)
+};
+
+struct CaseSpec {
+    SectionSpec section;
+    FlowSpec flow;
+    MotionSpec motion;
+    SolverSpec solver;
+    OutputSpec output;
+};
+
+} // namespace wakesweep::model

@@ -1,0 +1,29 @@
+include(Catch)
+add_library(wakesweep_catch_main STATIC ${CMAKE_CURRENT_SOURCE_DIR}/catch_main.cpp)
+target_link_libraries(wakesweep_catch_main PUBLIC Catch2::Catch2)
+
+# One executable per suite; each *.cpp of a suite folder is a part of it.
+function(wakesweep_suite name folder)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(${name} ${sources})
+  target_link_libraries(${name} PRIVATE wakesweep wakesweep_catch_main yaml-cpp fmt::fmt HDF5::HDF5
+                        wakesweep_warnings wakesweep_sanitize)
+  target_compile_definitions(${name} PRIVATE
+    WAKESWEEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    WAKESWEEP_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    WAKESWEEP_CLI="$<TARGET_FILE:wakesweep_cli>")
+  catch_discover_tests(${name} TEST_PREFIX "${folder}/" PROPERTIES LABELS ${folder})
+endfunction()
+
+wakesweep_suite(unit_tests unit)
+wakesweep_suite(validation_tests validation)
+wakesweep_suite(engine_tests engine)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/CMakeLists.txt)
+  add_subdirectory(mpi)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/include_rules.sh)
+  add_test(NAME include_rules COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/include_rules.sh ${PROJECT_SOURCE_DIR})
+endif()
