@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(wakesweep VERSION 0.1.0 LANGUAGES CXX
+project(wakesweep VERSION 0.1.0 LANGUAGES C CXX
         DESCRIPTION "Nonlinear free-wake aeroelastic simulation of a typical section by conformal mapping")
 
 set(CMAKE_CXX_STANDARD 20)
@@ -23,7 +23,7 @@ option(WAKESWEEP_MPI "Build the MPI farm when MPI is found" ON)
 option(WAKESWEEP_AVX512 "Compile an AVX-512 variant of the vortex-sum kernel (runtime dispatch)" ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(HDF5 REQUIRED COMPONENTS C HL)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)

@@ -13,7 +13,7 @@ target_include_directories(wakesweep PUBLIC
 target_compile_features(wakesweep PUBLIC cxx_std_20)
 target_link_libraries(wakesweep
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
-  PRIVATE yaml-cpp fmt::fmt HDF5::HDF5 wakesweep_warnings wakesweep_sanitize)
+  PRIVATE yaml-cpp fmt::fmt HDF5::HDF5 hdf5::hdf5_hl wakesweep_warnings wakesweep_sanitize)
 target_compile_definitions(wakesweep PRIVATE WAKESWEEP_VERSION="${PROJECT_VERSION}")
 
 if(WAKESWEEP_HAVE_MPI AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/study/mpi_farm.cpp)
