@@ -1,0 +1,395 @@
+#include "wakesweep/io/case_writer.hpp"
+
+#include "wakesweep/io/hdf5.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <charconv>
+#include <filesystem>
+#include <span>
+#include <stdexcept>
+#include <system_error>
+
+#ifndef WAKESWEEP_VERSION
+#define WAKESWEEP_VERSION "unknown"
+#endif
+
+namespace wakesweep::io {
+
+std::string library_version() {
+    return WAKESWEEP_VERSION;
+}
+
+namespace {
+
+// One dataset of a table: its name and CF-style attributes.
+struct ColumnSpec {
+    const char* name;
+    const char* units;
+    const char* long_name;
+    bool integer = false;                   // int64 instead of double
+    const char* sample_dimension = nullptr; // CF ragged-array count variable
+};
+
+// Root datasets on dimension `time` (time is the coordinate variable). Order = HistorySample.
+constexpr ColumnSpec k_history_columns[] = {
+    {"time", "s",
+     "simulation time at the end of the stored step; the loads are those of the state at "
+     "this time"},
+    {"Hx", "m", "midchord position along x"},
+    {"Hz", "m", "midchord position along z (up)"},
+    {"alpha", "rad", "angle of attack, nose up positive"},
+    {"Hx_dot", "m/s", "midchord velocity along x"},
+    {"Hz_dot", "m/s", "midchord velocity along z (up)"},
+    {"alpha_dot", "rad/s", "pitch rate, nose up positive"},
+    {"Gamma_b", "m2/s", "body circulation, counter-clockwise positive"},
+    {"Fn", "N/m", "pressure force along the plate normal n"},
+    {"Ft", "N/m",
+     "tau component (towards the leading edge) of the pressure force, = -F_tau of the "
+     "paper's Eq. 25 (the trailing-edge suction); ~0 when the Kutta condition holds"},
+    {"leading_edge_suction", "N/m",
+     "leading-edge suction force, along tau (towards the leading edge)"},
+    {"M", "N", "pressure moment about the midchord, nose up positive"},
+    {"lift", "N/m", "pressure force normal to the free stream"},
+    {"drag", "N/m", "pressure force along the free stream"},
+    {"Fn_rk", "N/m", "Runge-Kutta-weighted mean of Fn over the step"},
+    {"M_rk", "N", "Runge-Kutta-weighted mean of M over the step"},
+    {"n_vortices", "1", "number of wake vortices, nascent one included", true},
+};
+constexpr std::size_t k_history_doubles = std::size(k_history_columns) - 1;
+
+// Group `wake`, CF contiguous ragged array: per snapshot on `snapshot`, per vortex on `vortex`.
+constexpr ColumnSpec k_snapshot_columns[] = {
+    {"time", "s", "simulation time of the wake snapshot"},
+    {"count", "1", "number of wake vortices in the snapshot (its run along vortex)", true,
+     "vortex"},
+};
+constexpr ColumnSpec k_vortex_columns[] = {
+    {"x", "m", "wake vortex position along x"},
+    {"z", "m", "wake vortex position along z (up)"},
+    {"gamma", "m2/s", "wake vortex circulation, counter-clockwise positive"},
+};
+
+struct Column {
+    const ColumnSpec* spec = nullptr;
+    std::vector<double> reals;
+    std::vector<std::int64_t> integers;
+    hdf5::DataSet dataset;
+
+    std::size_t buffered() const { return spec->integer ? integers.size() : reals.size(); }
+};
+
+// Datasets sharing one unlimited dimension, buffered and written in whole chunks.
+class Table {
+  public:
+    // coordinate: the first column is the dimension's coordinate variable (its scale);
+    // otherwise a netCDF dimension without variable named `dimension` is made.
+    Table(std::span<const ColumnSpec> specs, std::string dimension, bool coordinate,
+          std::size_t chunk)
+        : m_dimension(std::move(dimension)), m_coordinate(coordinate),
+          m_chunk(std::max<std::size_t>(chunk, 1)) {
+        for (const ColumnSpec& spec : specs) {
+            Column column;
+            column.spec = &spec;
+            if (spec.integer)
+                column.integers.reserve(m_chunk);
+            else
+                column.reals.reserve(m_chunk);
+            m_columns.push_back(std::move(column));
+        }
+    }
+
+    Column& column(std::size_t i) { return m_columns[i]; }
+    std::size_t buffered() const { return m_columns.front().buffered(); }
+    bool full() const { return buffered() >= m_chunk; }
+    std::uint64_t written() const { return m_written; }
+
+    // exact: the table is complete, so a chunk holds exactly what is buffered (a short case
+    // then takes no more room than its data).
+    void create(const hdf5::Location& where, bool exact) {
+        const hsize_t chunk =
+            exact ? std::clamp<hsize_t>(buffered(), 1, m_chunk) : static_cast<hsize_t>(m_chunk);
+        if (!m_coordinate)
+            m_dimension_dataset = hdf5::create_netcdf_dimension(where, m_dimension, 0, true);
+        hdf5::ChunkedOptions options;
+        options.chunk = chunk;
+        for (Column& column : m_columns) {
+            const ColumnSpec& spec = *column.spec;
+            column.dataset = spec.integer ? where.create_chunked<std::int64_t>(spec.name, options)
+                                          : where.create_chunked<double>(spec.name, options);
+            column.dataset.set_attribute("units", spec.units);
+            column.dataset.set_attribute("long_name", spec.long_name);
+            if (spec.sample_dimension != nullptr)
+                column.dataset.set_attribute("sample_dimension", spec.sample_dimension);
+        }
+        const hdf5::DataSet& scale = m_coordinate ? m_columns.front().dataset : m_dimension_dataset;
+        if (m_coordinate) scale.make_scale(m_dimension);
+        for (std::size_t i = m_coordinate ? 1 : 0; i < m_columns.size(); ++i)
+            m_columns[i].dataset.attach_scale(scale, 0);
+    }
+
+    // Writes the buffered rows: all of them, or only whole chunks (so that every write but the
+    // last covers whole chunks and HDF5 never rereads one).
+    void flush(bool all) {
+        const std::size_t n = all ? buffered() : buffered() / m_chunk * m_chunk;
+        if (n == 0) return;
+        for (Column& column : m_columns) {
+            if (column.spec->integer)
+                write_front(column.dataset, column.integers, n);
+            else
+                write_front(column.dataset, column.reals, n);
+        }
+        m_written += n;
+        if (!m_coordinate) m_dimension_dataset.set_extent(m_written);
+    }
+
+    // Final length in the netCDF dimension's NAME.
+    void close_dimension() {
+        if (!m_coordinate) hdf5::set_netcdf_dimension_length(m_dimension_dataset, m_written);
+    }
+
+    void close() {
+        for (Column& column : m_columns) column.dataset.close();
+        m_dimension_dataset.close();
+    }
+
+  private:
+    template <class T>
+    static void write_front(const hdf5::DataSet& dataset, std::vector<T>& values, std::size_t n) {
+        dataset.append(std::span<const T>(values.data(), n));
+        values.erase(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(n));
+    }
+
+    std::string m_dimension;
+    bool m_coordinate;
+    std::size_t m_chunk;
+    std::vector<Column> m_columns;
+    hdf5::DataSet m_dimension_dataset;
+    std::uint64_t m_written = 0;
+};
+
+bool parse_number(const std::string& text, double& value) {
+    if (text.empty()) return false;
+    const char* end = text.data() + text.size();
+    const auto [stop, error] = std::from_chars(text.data(), end, value);
+    return error == std::errc() && stop == end;
+}
+
+void set_attribute(const hdf5::AttributeHolder& holder, const std::string& name,
+                   const AttributeValue& value) {
+    std::visit([&](const auto& v) { holder.set_attribute(name, v); }, value);
+}
+
+void fsync_file(const std::string& path) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) throw std::system_error(errno, std::generic_category(), "open for fsync: " + path);
+    const int result = ::fsync(fd);
+    const int error = errno;
+    ::close(fd);
+    if (result != 0) throw std::system_error(error, std::generic_category(), "fsync: " + path);
+}
+
+} // namespace
+
+struct CaseWriter::Impl {
+    CaseWriterOptions options;
+    std::string part;
+    // Declaration order = reverse closing order: datasets, then groups, then the file.
+    hdf5::File file;
+    hdf5::Group wake_group;
+    Table history;
+    Table snapshots;
+    Table vortices;
+    bool created = false;
+
+    Impl(std::string part_path, const CaseWriterOptions& opts)
+        : options(opts), part(std::move(part_path)), file(hdf5::File::create(part)),
+          history(k_history_columns, "time", true, opts.history_chunk),
+          snapshots(k_snapshot_columns, "snapshot", false, opts.snapshot_chunk),
+          vortices(k_vortex_columns, "vortex", false, opts.vortex_chunk) {}
+
+    // All datasets at once, in a fixed order whatever table fills first.
+    void create(bool exact) {
+        if (created) return;
+        history.create(file, exact);
+        wake_group = file.create_group("wake");
+        snapshots.create(wake_group, exact);
+        vortices.create(wake_group, exact);
+        created = true;
+    }
+
+    void flush_if_full(Table& table) {
+        if (!table.full()) return;
+        create(false);
+        table.flush(false);
+    }
+
+    void close() {
+        history.close();
+        snapshots.close();
+        vortices.close();
+        wake_group.close();
+        file.close();
+    }
+};
+
+CaseWriter::CaseWriter(std::string path, CaseWriterOptions options)
+    : m_path(std::move(path)), m_impl(std::make_unique<Impl>(m_path + ".part", options)) {}
+
+CaseWriter::~CaseWriter() {
+    abort();
+}
+
+namespace {
+
+void require_open(const void* impl, const std::string& path) {
+    if (impl == nullptr)
+        throw std::logic_error("case writer for '" + path + "' is finished or aborted");
+}
+
+} // namespace
+
+void CaseWriter::history(const model::HistorySample& sample) {
+    require_open(m_impl.get(), m_path);
+    Table& table = m_impl->history;
+    const double values[k_history_doubles] = {sample.time,
+                                              sample.Hx,
+                                              sample.Hz,
+                                              sample.alpha,
+                                              sample.Hx_dot,
+                                              sample.Hz_dot,
+                                              sample.alpha_dot,
+                                              sample.Gamma_b,
+                                              sample.Fn,
+                                              sample.Ft,
+                                              sample.leading_edge_suction,
+                                              sample.M,
+                                              sample.lift,
+                                              sample.drag,
+                                              sample.Fn_rk,
+                                              sample.M_rk};
+    for (std::size_t i = 0; i < k_history_doubles; ++i) table.column(i).reals.push_back(values[i]);
+    table.column(k_history_doubles).integers.push_back(sample.n_vortices);
+    ++m_history_rows;
+    m_impl->flush_if_full(table);
+}
+
+void CaseWriter::wake(const model::WakeSnapshot& snapshot) {
+    require_open(m_impl.get(), m_path);
+    const std::size_t n = snapshot.x.size();
+    if (snapshot.z.size() != n || snapshot.gamma.size() != n)
+        throw std::invalid_argument("wake snapshot at t = " + std::to_string(snapshot.time) +
+                                    " has x, z, gamma of different lengths");
+    Table& per_snapshot = m_impl->snapshots;
+    per_snapshot.column(0).reals.push_back(snapshot.time);
+    per_snapshot.column(1).integers.push_back(static_cast<std::int64_t>(n));
+    Table& per_vortex = m_impl->vortices;
+    const std::span<const double> parts[] = {snapshot.x, snapshot.z, snapshot.gamma};
+    for (std::size_t i = 0; i < 3; ++i) {
+        std::vector<double>& buffer = per_vortex.column(i).reals;
+        buffer.insert(buffer.end(), parts[i].begin(), parts[i].end());
+    }
+    ++m_snapshots;
+    m_impl->flush_if_full(per_snapshot);
+    m_impl->flush_if_full(per_vortex);
+}
+
+void CaseWriter::finish(const model::CaseOutcome& outcome, const CaseMetadata& metadata) {
+    require_open(m_impl.get(), m_path);
+    try {
+        Impl& impl = *m_impl;
+        impl.create(true);
+        impl.history.flush(true);
+        impl.snapshots.flush(true);
+        impl.vortices.flush(true);
+        impl.snapshots.close_dimension();
+        impl.vortices.close_dimension();
+
+        const hdf5::File& file = impl.file;
+        file.set_attribute("status", model::to_string(outcome.status));
+        file.set_attribute("message", outcome.message);
+        file.set_attribute("steps", outcome.steps);
+        file.set_attribute("wakesweep_version", metadata.wakesweep_version.empty()
+                                                    ? library_version()
+                                                    : metadata.wakesweep_version);
+        file.set_attribute("config", metadata.config);
+        for (const auto& [name, value] : metadata.attributes) set_attribute(file, name, value);
+
+        hdf5::Group parameters = file.create_group("parameters");
+        for (const auto& [key, text] : metadata.parameters) {
+            double number = 0;
+            if (parse_number(text, number))
+                parameters.set_attribute(key, number);
+            else
+                parameters.set_attribute(key, text);
+        }
+        parameters.close();
+
+        impl.close();
+        if (impl.options.durable) fsync_file(impl.part);
+        std::filesystem::rename(impl.part, m_path);
+        m_impl.reset();
+    } catch (...) {
+        abort();
+        throw;
+    }
+}
+
+void CaseWriter::abort() noexcept {
+    if (!m_impl) return;
+    const std::string part = m_impl->part;
+    m_impl.reset(); // handles close themselves without throwing
+    std::error_code ignored;
+    std::filesystem::remove(part, ignored);
+}
+
+CaseFileInfo read_case_info(const std::string& path) noexcept {
+    CaseFileInfo info;
+    try {
+        std::error_code error;
+        if (!std::filesystem::exists(path, error)) {
+            info.error = "no file '" + path + "'";
+            return info;
+        }
+        if (!hdf5::File::is_hdf5(path)) {
+            info.error = "'" + path + "' is not an HDF5 file";
+            return info;
+        }
+        const hdf5::File file = hdf5::File::open_read_only(path);
+        for (const std::string& name : file.attribute_names()) {
+            switch (file.attribute_class(name)) {
+            case hdf5::AttributeClass::string:
+                info.strings[name] = file.string_attribute(name);
+                break;
+            case hdf5::AttributeClass::floating:
+            case hdf5::AttributeClass::integer:
+                info.numbers[name] = file.double_attribute(name);
+                break;
+            case hdf5::AttributeClass::other:
+                break;
+            }
+        }
+        const auto status = info.strings.find("status");
+        if (status == info.strings.end()) {
+            info.strings.clear();
+            info.numbers.clear();
+            info.error = "'" + path + "' has no status attribute (unfinished case file)";
+            return info;
+        }
+        info.status = status->second;
+        if (const auto message = info.strings.find("message"); message != info.strings.end())
+            info.message = message->second;
+        info.ok = true;
+    } catch (const std::exception& e) {
+        info = CaseFileInfo{};
+        info.error = e.what();
+    } catch (...) {
+        info = CaseFileInfo{};
+        info.error = "unknown error reading '" + path + "'";
+    }
+    return info;
+}
+
+} // namespace wakesweep::io
