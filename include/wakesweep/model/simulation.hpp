@@ -1,0 +1,75 @@
+#pragma once
+// One case: plate motion (prescribed, or the typical section of paper Sec. IV on springs),
+// trailing-edge shedding, free or flat wake, fourth-order Runge-Kutta of wake and structure
+// together with the loads evaluated at every stage. See docs/numerics.md for the shedding
+// schemes and docs/model.md for the equations.
+
+#include "wakesweep/model/aerodynamics.hpp"
+#include "wakesweep/model/case_spec.hpp"
+#include "wakesweep/model/observer.hpp"
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <vector>
+
+namespace wakesweep::model {
+
+// Structural state of the section (aeroelastic cases).
+struct SectionState {
+    double Hx = 0, Hz = 0, alpha = 0;             // [m], [m], [rad]
+    double Hx_dot = 0, Hz_dot = 0, alpha_dot = 0; // [m/s], [m/s], [rad/s]
+};
+
+// The loads and rates one Runge-Kutta stage sees.
+struct StageResult {
+    PlateKinematics kin;      // accelerations included
+    Loads loads;              // Fn, Ft, M (counter-clockwise), suctions
+    double Gamma_b = 0;       // [m^2/s]
+    double Gamma_n = 0;       // nascent strength (stage_kutta) [m^2/s]
+    double Gamma_n_dot = 0;   // its rate [m^2/s^2]
+};
+
+class Simulation {
+  public:
+    explicit Simulation(const CaseSpec& spec);
+
+    // Runs to t_end, reporting to the observer. `stop` is polled every step (SIGTERM).
+    CaseOutcome run(Observer& observer, const std::atomic<bool>* stop = nullptr);
+
+    double shed_offset() const { return m_delta; }     // delta of zeta* = R (1 + delta)
+    std::int64_t steps() const { return m_steps; }     // number of time steps
+    const FlowParams& flow() const { return m_flow; }
+    // Mass and inertia per unit span from sigma and mu (Eq. 29) [kg/m], [kg m].
+    double mass() const { return m_mass; }
+    double inertia() const { return m_inertia; }
+
+  private:
+    StageResult evaluate(double t, const SectionState& s, double* x, double* z,
+                         bool nascent_zero);
+    PlateKinematics prescribed(double t) const;
+    void accelerations(const SectionState& s, PlateKinematics& kin, StageResult& r);
+    HistorySample sample(double t, const StageResult& r, double Fn_rk, double M_rk) const;
+    std::size_t n_all() const { return m_n_free + (m_stage_kutta ? 1 : 0); }
+
+    CaseSpec m_spec;
+    FlowParams m_flow;
+    ConformalMap m_map0;
+    bool m_aeroelastic = false, m_stage_kutta = true;
+    double m_dt = 0, m_delta = 0;
+    std::int64_t m_steps = 0;
+    cplx m_zeta_star;
+    // Section parameters (SI, radians).
+    double m_mass = 0, m_inertia = 0, m_wx = 0, m_wz = 0, m_wa = 0;
+    double m_cx = 0, m_cz = 0, m_ca = 0; // viscous damping coefficients
+    double m_Hx_e = 0, m_Hz_e = 0, m_alpha_e = 0;
+
+    // Wake, structure of arrays; the last slot holds the nascent vortex (stage_kutta).
+    std::size_t m_n_free = 0;
+    std::vector<double> m_x, m_z, m_g;
+    std::vector<double> m_x0, m_z0, m_xs, m_zs, m_ax, m_az; // Runge-Kutta buffers
+    WakeEvaluator m_eval;
+    WakeEvaluator::Input m_input{};
+};
+
+} // namespace wakesweep::model

@@ -1,0 +1,359 @@
+#include "wakesweep/model/simulation.hpp"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <charconv>
+#include <limits>
+#include <string>
+
+namespace wakesweep::model {
+
+namespace {
+
+constexpr double k_deg = k_pi / 180.0;
+
+// Distance of the nascent vortex behind the trailing edge, in steps' travel u_inf dt: the root
+// a of the Hurwitz zeta function zeta(1/2, a) = 0. With it the Kutta sum of the discrete wake
+// near the edge, where kappa ~ distance^(-1/2), equals that of a continuous sheet at the step
+// ends, which removes the O(dt^1/2) error of the bound circulation (docs/numerics.md).
+constexpr double k_shed_fraction = 0.3027218285983679;
+
+bool finite(double v) { return std::isfinite(v); }
+
+// delta of zeta* = R (1 + delta) that puts the nascent vortex a distance eps behind the
+// trailing edge: l delta^2 / (4 (1 + delta)) = eps.
+double offset_for_distance(double eps, double l) {
+    const double q = 4.0 * eps / l;
+    return 0.5 * (q + std::sqrt(q * q + 4.0 * q));
+}
+
+std::string fmt_double(double v) {
+    char buf[64];
+    const auto res = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 6);
+    return std::string(buf, res.ptr);
+}
+
+} // namespace
+
+Simulation::Simulation(const CaseSpec& spec) : m_spec(spec) {
+    const auto& sec = spec.section;
+    const auto& ini = spec.motion.initial;
+    m_flow.chord = sec.chord;
+    m_flow.R = sec.chord / 4.0;
+    m_flow.u_inf = spec.flow.u_inf;
+    m_flow.beta = spec.flow.beta_deg * k_deg;
+    m_flow.rho = spec.flow.rho;
+    m_flow.Gamma_b0 = ini.Gamma_b;
+    m_aeroelastic = spec.motion.type == MotionType::aeroelastic;
+    m_stage_kutta = spec.solver.shedding == SheddingScheme::stage_kutta;
+    m_dt = spec.solver.dt;
+    m_steps = static_cast<std::int64_t>(std::llround(spec.solver.t_end / m_dt));
+    if (spec.solver.shed_offset) {
+        m_delta = *spec.solver.shed_offset;
+    } else if (m_flow.u_inf > 0.0) {
+        // Tied to the step: half the step's travel behind the edge (docs/numerics.md).
+        m_delta = offset_for_distance(k_shed_fraction * m_flow.u_inf * m_dt, sec.chord);
+    } else {
+        m_delta = 0.1; // no free stream: nothing sets a travel, use the paper's value
+    }
+    m_zeta_star = cplx(m_flow.R * (1.0 + m_delta), 0.0);
+
+    const double l = sec.chord, rho = spec.flow.rho;
+    m_mass = (k_pi / 4.0) * l * l * rho / sec.sigma;
+    m_inertia = (k_pi / 128.0) * l * l * l * l * rho / sec.mu;
+    m_wx = 2.0 * k_pi * sec.f_x_hz;
+    m_wz = 2.0 * k_pi * sec.f_z_hz;
+    m_wa = 2.0 * k_pi * sec.f_alpha_hz;
+    m_cx = 2.0 * sec.damping.x * m_mass * m_wx;
+    m_cz = 2.0 * sec.damping.z * m_mass * m_wz;
+    m_ca = 2.0 * sec.damping.alpha * m_inertia * m_wa;
+    m_Hx_e = sec.equilibrium.Hx.value_or(ini.Hx);
+    m_Hz_e = sec.equilibrium.Hz.value_or(ini.Hz);
+    m_alpha_e = sec.equilibrium.alpha_deg.value_or(ini.alpha_deg) * k_deg;
+
+    // Everything the time loop touches is sized once: one vortex per step plus the nascent.
+    const std::size_t cap = static_cast<std::size_t>(m_steps) + 3;
+    for (auto* v : {&m_x, &m_z, &m_g, &m_x0, &m_z0, &m_xs, &m_zs, &m_ax, &m_az}) v->assign(cap, 0.0);
+    m_eval.reserve(cap);
+    m_input.flat_wake = spec.solver.wake == WakeModel::flat;
+    m_input.vortex_core = spec.solver.vortex_core;
+    m_input.use_reference_kernel = spec.solver.kernel == KernelKind::reference;
+    m_input.kernel.threads = spec.solver.threads;
+    m_input.fixed_zeta = &m_zeta_star;
+}
+
+PlateKinematics Simulation::prescribed(double t) const {
+    const auto& m = m_spec.motion;
+    PlateKinematics k;
+    const double wa = 2.0 * k_pi * m.pitch.frequency_hz, pa = m.pitch.phase_deg * k_deg;
+    const double Aa = m.pitch.amplitude_deg * k_deg;
+    const double wh = 2.0 * k_pi * m.plunge.frequency_hz, ph = m.plunge.phase_deg * k_deg;
+    const double Ah = m.plunge.amplitude;
+    k.alpha = m.initial.alpha_deg * k_deg + Aa * std::sin(wa * t + pa);
+    k.alpha_dot = Aa * wa * std::cos(wa * t + pa);
+    k.alpha_ddot = -Aa * wa * wa * std::sin(wa * t + pa);
+    k.H = cplx(m.initial.Hx, m.initial.Hz + Ah * std::sin(wh * t + ph));
+    k.H_dot = cplx(0.0, Ah * wh * std::cos(wh * t + ph));
+    k.H_ddot = cplx(0.0, -Ah * wh * wh * std::sin(wh * t + ph));
+    return k;
+}
+
+StageResult Simulation::evaluate(double t, const SectionState& s, double* x, double* z,
+                                 bool nascent_zero) {
+    StageResult r;
+    PlateKinematics kin;
+    if (m_aeroelastic) {
+        kin.H = cplx(s.Hx, s.Hz);
+        kin.H_dot = cplx(s.Hx_dot, s.Hz_dot);
+        kin.alpha = s.alpha;
+        kin.alpha_dot = s.alpha_dot;
+    } else {
+        kin = prescribed(t);
+    }
+    const ConformalMap map = kin.map(m_flow);
+    const std::size_t nf = m_n_free, n = n_all();
+    // The stage buffers hold the nascent vortex in slot nf, at its circle point.
+    m_input.x = x, m_input.z = z, m_input.gamma = m_g.data();
+    m_input.n = n, m_input.n_moving = nf;
+    const double kappa_star = kutta_kappa(m_zeta_star, m_flow.R);
+    if (m_stage_kutta) {
+        const cplx xs = map.to_physical(m_zeta_star);
+        x[nf] = xs.real(), z[nf] = xs.imag();
+    }
+    const double W = m_eval.locate(m_flow, kin, m_input, nf);
+    if (m_stage_kutta) {
+        // Kutta condition at this stage (Eq. 20, Kelvin-consistent): the nascent strength
+        // follows the state inside the step. It starts each step from zero, which the Kutta
+        // condition of the previous step's end already gives (set exactly, not to round-off,
+        // because the vortex released then sits on the same circle point).
+        r.Gamma_n = nascent_zero ? 0.0
+                                 : -(k_pi * m_flow.chord * kutta_Ue(m_flow, kin) + m_flow.Gamma_b0 + W) /
+                                       kappa_star;
+        m_g[nf] = r.Gamma_n;
+    }
+    m_eval.finish(m_flow, kin, m_input);
+    const WakeCoefficients& wc = m_eval.coefficients();
+    r.Gamma_b = wc.Gamma_b;
+
+    // Rate of the Kutta sum over the convected vortices (independent of accelerations).
+    double kappa_rate_sum = 0.0;
+    if (m_stage_kutta)
+        for (std::size_t j = 0; j < nf; ++j)
+            kappa_rate_sum += m_g[j] * kutta_kappa_rate(m_eval.zeta(j), m_eval.zeta_rate(j), m_flow.R);
+
+    // Loads for given accelerations: affine in (dV_n/dt, alpha_ddot).
+    auto loads_for = [&](const PlateKinematics& k, double& gamma_dot) {
+        Loads L = closed_form_loads(m_flow, k, wc);
+        gamma_dot = 0.0;
+        if (m_stage_kutta) {
+            gamma_dot = -(k_pi * m_flow.chord * kutta_Ue_rate(m_flow, k) + kappa_rate_sum) / kappa_star;
+            const Loads d = nascent_vortex_loads(m_flow, k, m_zeta_star, r.Gamma_n, gamma_dot,
+                                                 m_eval.local_velocity(nf), m_eval.velocity(nf));
+            L.Fn += d.Fn, L.Ft += d.Ft, L.M += d.M;
+        }
+        return L;
+    };
+
+    if (m_aeroelastic) {
+        // The accelerations enter the loads (added mass, and the nascent strength's rate):
+        // solve the free degrees of freedom's equations of motion together (Eqs. 30-32).
+        const cplx nrm = plate_normal(kin.alpha), tau = plate_tau(kin.alpha);
+        double g0, g1, g2;
+        const Loads L0 = loads_for(kin, g0);
+        PlateKinematics k1 = kin;
+        k1.H_ddot = nrm;
+        const Loads L1 = loads_for(k1, g1);
+        PlateKinematics k2 = kin;
+        k2.alpha_ddot = 1.0;
+        const Loads L2 = loads_for(k2, g2);
+        // dV_n/dt = Hx'' n_x + Hz'' n_z - alpha_dot V_tau; the last part is in L0.
+        const double aF = L1.Fn - L0.Fn, bF = L2.Fn - L0.Fn;
+        const double aT = L1.Ft - L0.Ft, bT = L2.Ft - L0.Ft;
+        const double aM = L1.M - L0.M, bM = L2.M - L0.M;
+        const double nx = nrm.real(), nz = nrm.imag(), tx = tau.real(), tz = tau.imag();
+        Eigen::Matrix3d A;
+        Eigen::Vector3d b;
+        A << m_mass - (nx * aF * nx + tx * aT * nx), -(nx * aF * nz + tx * aT * nz), -(nx * bF + tx * bT),
+            -(nz * aF * nx + tz * aT * nx), m_mass - (nz * aF * nz + tz * aT * nz), -(nz * bF + tz * bT),
+            aM * nx, aM * nz, m_inertia + bM;
+        b << nx * L0.Fn + tx * L0.Ft - m_mass * m_wx * m_wx * (s.Hx - m_Hx_e) - m_cx * s.Hx_dot,
+            nz * L0.Fn + tz * L0.Ft - m_mass * m_wz * m_wz * (s.Hz - m_Hz_e) - m_cz * s.Hz_dot,
+            -L0.M - m_inertia * m_wa * m_wa * (s.alpha - m_alpha_e) - m_ca * s.alpha_dot;
+        const auto& fr = m_spec.motion.free;
+        const bool is_free[3] = {fr.x, fr.z, fr.alpha};
+        int idx[3], nfree = 0;
+        for (int i = 0; i < 3; ++i)
+            if (is_free[i]) idx[nfree++] = i;
+        double acc[3] = {0, 0, 0};
+        if (nfree > 0) {
+            Eigen::MatrixXd Ar(nfree, nfree);
+            Eigen::VectorXd br(nfree);
+            for (int i = 0; i < nfree; ++i) {
+                br(i) = b(idx[i]);
+                for (int j = 0; j < nfree; ++j) Ar(i, j) = A(idx[i], idx[j]);
+            }
+            const Eigen::VectorXd q = Ar.partialPivLu().solve(br);
+            for (int i = 0; i < nfree; ++i) acc[idx[i]] = q(i);
+        }
+        kin.H_ddot = cplx(acc[0], acc[1]);
+        kin.alpha_ddot = acc[2];
+    }
+    r.kin = kin;
+    r.loads = loads_for(kin, r.Gamma_n_dot);
+    r.loads.leading_edge_suction = closed_form_loads(m_flow, kin, wc).leading_edge_suction;
+    return r;
+}
+
+HistorySample Simulation::sample(double t, const StageResult& r, double Fn_rk, double M_rk) const {
+    HistorySample h;
+    h.time = t;
+    h.Hx = r.kin.H.real(), h.Hz = r.kin.H.imag(), h.alpha = r.kin.alpha;
+    h.Hx_dot = r.kin.H_dot.real(), h.Hz_dot = r.kin.H_dot.imag(), h.alpha_dot = r.kin.alpha_dot;
+    h.Gamma_b = r.Gamma_b;
+    h.Fn = r.loads.Fn, h.Ft = r.loads.Ft;
+    h.leading_edge_suction = r.loads.leading_edge_suction;
+    h.M = -r.loads.M; // nose up positive in outputs
+    const cplx F = r.loads.pressure_force(r.kin.alpha) * std::polar(1.0, -m_flow.beta);
+    h.drag = F.real(), h.lift = F.imag();
+    h.Fn_rk = Fn_rk, h.M_rk = -M_rk;
+    h.n_vortices = static_cast<std::int64_t>(n_all());
+    return h;
+}
+
+CaseOutcome Simulation::run(Observer& observer, const std::atomic<bool>* stop) {
+    CaseOutcome out;
+    const auto& ini = m_spec.motion.initial;
+    const auto& fr = m_spec.motion.free;
+    SectionState s;
+    s.Hx = ini.Hx, s.Hz = ini.Hz, s.alpha = ini.alpha_deg * k_deg;
+    s.Hx_dot = fr.x ? ini.Hx_dot : 0.0;
+    s.Hz_dot = fr.z ? ini.Hz_dot : 0.0;
+    s.alpha_dot = fr.alpha ? ini.alpha_dot_deg * k_deg : 0.0;
+    m_n_free = 0;
+    const double dt = m_dt;
+    const double kappa_star = kutta_kappa(m_zeta_star, m_flow.R);
+    const int hist_every = std::max(1, m_spec.output.history_every);
+    const int wake_every = m_spec.output.wake_every;
+    const double max_alpha = m_spec.solver.divergence.max_alpha_deg * k_deg;
+    const double max_H = m_spec.solver.divergence.max_H;
+    double Fn_rk = std::numeric_limits<double>::quiet_NaN(), M_rk = Fn_rk;
+
+    auto kin_of = [&](double t, const SectionState& st) {
+        if (!m_aeroelastic) return prescribed(t);
+        PlateKinematics k;
+        k.H = cplx(st.Hx, st.Hz), k.H_dot = cplx(st.Hx_dot, st.Hz_dot);
+        k.alpha = st.alpha, k.alpha_dot = st.alpha_dot;
+        return k;
+    };
+    // A vortex at zeta* with the strength the Kutta condition gives in state (t, st).
+    auto shed = [&](double t, const SectionState& st) {
+        const PlateKinematics k = kin_of(t, st);
+        const ConformalMap map = k.map(m_flow);
+        m_input.x = m_x.data(), m_input.z = m_z.data(), m_input.gamma = m_g.data();
+        m_input.n = m_n_free, m_input.n_moving = m_n_free;
+        const double W = m_eval.locate(m_flow, k, m_input, m_n_free);
+        const cplx xs = map.to_physical(m_zeta_star);
+        m_x[m_n_free] = xs.real(), m_z[m_n_free] = xs.imag();
+        m_g[m_n_free] = -(k_pi * m_flow.chord * kutta_Ue(m_flow, k) + m_flow.Gamma_b0 + W) / kappa_star;
+        ++m_n_free;
+    };
+    auto derivative = [&](const StageResult& r) {
+        SectionState d;
+        d.Hx = r.kin.H_dot.real(), d.Hz = r.kin.H_dot.imag(), d.alpha = r.kin.alpha_dot;
+        d.Hx_dot = r.kin.H_ddot.real(), d.Hz_dot = r.kin.H_ddot.imag(), d.alpha_dot = r.kin.alpha_ddot;
+        return d;
+    };
+    auto axpy = [](const SectionState& a, double h, const SectionState& d) {
+        SectionState o;
+        o.Hx = a.Hx + h * d.Hx, o.Hz = a.Hz + h * d.Hz, o.alpha = a.alpha + h * d.alpha;
+        o.Hx_dot = a.Hx_dot + h * d.Hx_dot, o.Hz_dot = a.Hz_dot + h * d.Hz_dot;
+        o.alpha_dot = a.alpha_dot + h * d.alpha_dot;
+        return o;
+    };
+
+    for (std::int64_t step = 0; step <= m_steps; ++step) {
+        const double t = static_cast<double>(step) * dt;
+        if (stop != nullptr && stop->load(std::memory_order_relaxed)) {
+            out.status = CaseStatus::interrupted;
+            out.message = "interrupted at t = " + fmt_double(t) + " s";
+            out.steps = step;
+            return out;
+        }
+        if (!m_stage_kutta) shed(t, s); // the paper's fixed-position scheme: shed, then freeze
+        const StageResult r1 = evaluate(t, s, m_x.data(), m_z.data(), m_stage_kutta && step > 0);
+        if (step == 0) Fn_rk = r1.loads.Fn, M_rk = r1.loads.M;
+        const bool last = step == m_steps;
+        if (step % hist_every == 0 || last) observer.history(sample(t, r1, Fn_rk, M_rk));
+        if ((wake_every > 0 && step % wake_every == 0) || last) {
+            const std::size_t n = n_all();
+            observer.wake(WakeSnapshot{t, {m_x.data(), n}, {m_z.data(), n}, {m_g.data(), n}});
+        }
+        const bool ok = finite(r1.loads.Fn) && finite(r1.loads.M) && finite(r1.kin.alpha) &&
+                        finite(r1.kin.H.real()) && finite(r1.kin.H.imag()) && finite(r1.Gamma_b);
+        if (!ok) {
+            out.status = m_aeroelastic ? CaseStatus::diverged : CaseStatus::failed;
+            out.message = "state or loads not finite at t = " + fmt_double(t) + " s";
+            out.steps = step;
+            if (!(step % hist_every == 0 || last)) observer.history(sample(t, r1, Fn_rk, M_rk));
+            return out;
+        }
+        if (m_aeroelastic) {
+            const double da = std::abs(s.alpha - m_alpha_e);
+            const double dH = std::abs(cplx(s.Hx - m_Hx_e, s.Hz - m_Hz_e));
+            if (da > max_alpha || dH > max_H) {
+                out.status = CaseStatus::diverged;
+                out.message = (da > max_alpha ? "|alpha - alpha_e| = " + fmt_double(da / k_deg) + " deg"
+                                              : "|H - H_e| = " + fmt_double(dH) + " m") +
+                              " passed the divergence bound at t = " + fmt_double(t) + " s";
+                out.steps = step;
+                if (!(step % hist_every == 0 || last)) observer.history(sample(t, r1, Fn_rk, M_rk));
+                return out;
+            }
+        }
+        if (last) break;
+
+        // Classical fourth-order Runge-Kutta of wake and structure together.
+        const std::size_t nf = m_n_free;
+        std::copy_n(m_x.begin(), nf, m_x0.begin());
+        std::copy_n(m_z.begin(), nf, m_z0.begin());
+        const SectionState s0 = s;
+        SectionState acc = derivative(r1);
+        for (std::size_t j = 0; j < nf; ++j) {
+            const cplx u = m_eval.velocity(j);
+            m_ax[j] = u.real(), m_az[j] = u.imag();
+            m_xs[j] = m_x0[j] + 0.5 * dt * u.real(), m_zs[j] = m_z0[j] + 0.5 * dt * u.imag();
+        }
+        double Fn_sum = r1.loads.Fn, M_sum = r1.loads.M;
+        SectionState ss = axpy(s0, 0.5 * dt, derivative(r1));
+        const double stage_t[3] = {t + 0.5 * dt, t + 0.5 * dt, t + dt};
+        const double stage_w[3] = {2.0, 2.0, 1.0};
+        const double next_h[3] = {0.5 * dt, dt, 0.0};
+        for (int k = 0; k < 3; ++k) {
+            const StageResult rk = evaluate(stage_t[k], ss, m_xs.data(), m_zs.data(), false);
+            const SectionState dk = derivative(rk);
+            Fn_sum += stage_w[k] * rk.loads.Fn, M_sum += stage_w[k] * rk.loads.M;
+            acc = axpy(acc, stage_w[k], dk);
+            for (std::size_t j = 0; j < nf; ++j) {
+                const cplx u = m_eval.velocity(j);
+                m_ax[j] += stage_w[k] * u.real(), m_az[j] += stage_w[k] * u.imag();
+                if (k < 2) m_xs[j] = m_x0[j] + next_h[k] * u.real(), m_zs[j] = m_z0[j] + next_h[k] * u.imag();
+            }
+            if (k < 2) ss = axpy(s0, next_h[k], dk);
+        }
+        for (std::size_t j = 0; j < nf; ++j) {
+            m_x[j] = m_x0[j] + dt / 6.0 * m_ax[j];
+            m_z[j] = m_z0[j] + dt / 6.0 * m_az[j];
+        }
+        s = axpy(s0, dt / 6.0, acc);
+        if (!m_aeroelastic) s = SectionState{};
+        Fn_rk = Fn_sum / 6.0, M_rk = M_sum / 6.0;
+        if (m_stage_kutta) shed(t + dt, s); // release the nascent vortex with its final strength
+        out.steps = step + 1;
+    }
+    out.status = CaseStatus::completed;
+    return out;
+}
+
+} // namespace wakesweep::model
