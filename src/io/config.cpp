@@ -289,7 +289,8 @@ std::string describe(const YAML::Node& node) {
 // Scalars
 // ---------------------------------------------------------------------------------------------
 
-constexpr std::string_view k_tag_plain = "?";
+constexpr std::string_view k_tag_plain = "?"; // a plain scalar read from text
+constexpr std::string_view k_tag_none = "";   // a scalar built in code (YAML::Node(2.5))
 constexpr std::string_view k_tag_float = "tag:yaml.org,2002:float";
 constexpr std::string_view k_tag_int = "tag:yaml.org,2002:int";
 
@@ -342,9 +343,17 @@ NumberStatus parse_int(std::string_view text, int& value) {
     return NumberStatus::ok;
 }
 
+// Shortest text that reads back to the same double (fmt's "{}"), with a '.' always in the
+// mantissa ("1.0", "1.0e-05", not "1", "1e-05") so that YAML 1.1 readers such as PyYAML see a
+// float too (they need the dot), and an integral value still reads as a double.
 std::string format_real(double value) {
-    return fmt::format("{}", value);
-} // shortest round trip
+    std::string text = fmt::format("{}", value);
+    if (!std::isfinite(value)) return text; // never parsed back: input rejects non-finite values
+    const std::size_t exponent = text.find('e');
+    if (text.substr(0, exponent).find('.') == std::string::npos)
+        text.insert(exponent == std::string::npos ? text.size() : exponent, ".0");
+    return text;
+}
 
 std::string expected_real(Bound bound) {
     switch (bound.kind) {
@@ -443,8 +452,8 @@ struct Reader {
                                    const std::string& expected) const {
         const YAML::Node& v = g.value;
         if (v.IsNull()) fail(file, g.key.Mark(), fmt::format("{} has no value", key), expected);
-        if (!v.IsScalar() ||
-            !(v.Tag() == k_tag_plain || v.Tag() == k_tag_float || v.Tag() == k_tag_int))
+        if (!v.IsScalar() || !(v.Tag() == k_tag_plain || v.Tag() == k_tag_none ||
+                               v.Tag() == k_tag_float || v.Tag() == k_tag_int))
             fail(file, v.Mark(), fmt::format("{} must be {}, got {}", key, what, describe(v)),
                  expected);
         if (is_yaml_bool(v.Scalar()))
@@ -758,7 +767,7 @@ void apply_override(YAML::Node& base, const std::string& dotted_key, const YAML:
                                                     dotted_key, path, describe(next)));
         current.reset(next); // rebind (operator= would overwrite the node's content)
     }
-    current[parts.back()] = YAML::Clone(value);
+    current[parts.back()] = value; // shared, not cloned: Clone would lose its position
 }
 
 bool is_case_key(const std::string& dotted_key) {

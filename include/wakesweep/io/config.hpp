@@ -41,29 +41,36 @@ model::CaseSpec load_case_file(const std::string& path);
 // Parses a case from a YAML tree; filename is only used in error messages. A null or undefined
 // root is the all-defaults case. Throws InputError pointing at the offending node (at the key
 // for unknown, duplicate or value-less keys). Nodes without a position (built in code, e.g.
-// by apply_override) give messages without LINE:COL.
+// YAML::Node(2.5)) give messages without LINE:COL.
 model::CaseSpec parse_case(const YAML::Node& root, const std::string& filename);
 
 // Parses YAML text (one document). YAML syntax errors become InputError as well.
 model::CaseSpec parse_case_text(const std::string& text, const std::string& filename);
 
 // Canonical YAML of a resolved case: every key, schema order, block style, doubles in the
-// shortest form that reads back to the same bits. parse_case_text(to_yaml(s), f) == s.
+// shortest form that reads back to the same bits, always with a '.' in the mantissa so that
+// YAML 1.1 readers (PyYAML) see floats too ("1.0", "0.001", "2.5e-05", "1.0e+16").
+// parse_case_text(to_yaml(s), f) reproduces s exactly (for a valid s).
 std::string to_yaml(const model::CaseSpec& spec);
 
-// Every key with its canonical value string ("section.sigma" -> "0.1", "motion.free" ->
-// "[x, z, alpha]", unset optional -> "null"), in schema order. The values are valid YAML.
+// Every key with its canonical value string ("section.sigma" -> "0.1", "section.chord" ->
+// "1.0", "output.wake_every" -> "100", "solver.wake" -> "free", "motion.free" ->
+// "[x, z, alpha]" (always in this order), unset optional -> "null"), in schema order. Each
+// value is valid YAML for its key; the doubles are formatted as in to_yaml.
 Parameters flatten(const model::CaseSpec& spec);
 
 // flatten() without the output.* keys: the parameters that define the physics and numerics
 // of a case (what the study hashes into a case id; output cadence does not change a case).
 Parameters canonical_parameters(const model::CaseSpec& spec);
 
-// Sets dotted_key (e.g. "section.chord") in a case YAML tree to a deep copy of value,
-// creating intermediate maps (a null or undefined base or intermediate becomes a map). Does
-// not check the key against the schema (use is_case_key). Throws std::invalid_argument for an
-// empty key component, an undefined value, or an intermediate node that exists but is not a
-// map.
+// Sets dotted_key (e.g. "section.chord") in a case YAML tree to value, creating intermediate
+// maps (a null or undefined base or intermediate becomes a map). The value node is shared,
+// not copied (yaml-cpp reference semantics): it keeps its position, so an error in a swept
+// value points into the file it came from; do not mutate it afterwards. Beware YAML::Clone:
+// in yaml-cpp 0.7 it resets every position to 1:1, so take a fresh case tree per case with
+// YAML::Load rather than by cloning a loaded one. Does not check the key against the schema
+// (use is_case_key). Throws std::invalid_argument for an empty key component, an undefined
+// value, or an intermediate node that exists but is not a map.
 void apply_override(YAML::Node& base, const std::string& dotted_key, const YAML::Node& value);
 
 // Whether dotted_key is a leaf key of the case schema ("solver.dt": yes; "solver": no).

@@ -1,0 +1,6 @@
+# expect: 6:7
+# message: motion.free lists 'z' twice
+motion:
+  free:
+    - z
+    - z

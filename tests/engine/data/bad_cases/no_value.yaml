@@ -1,0 +1,5 @@
+# expect: 4:3
+# message: section.chord has no value
+section:
+  chord:
+  sigma: 0.1
