@@ -33,15 +33,17 @@ Loads closed_form_loads(const FlowParams& flow, const PlateKinematics& kin,
     const double cpr = wc.c_plus.real(), cpi = wc.c_plus.imag();
 
     // Eq. 24, normal force per unit density.
-    const double Fn = -(pi / 4.0) * l * l * kin.V_n_dot() + (-uc - Vt + (bmi + bpi) / (pi * l)) * Gb +
+    const double Fn = -(pi / 4.0) * l * l * kin.V_n_dot() +
+                      (-uc - Vt + (bmi + bpi) / (pi * l)) * Gb +
                       (pi / 4.0) * l * l * flow.u_inf * ad * std::cos(ab) -
                       (l / 2.0) * (wc.a1_dot.real() + ad * wc.a1.imag()) +
                       (2.0 * bmr * bmi - 2.0 * bpr * bpi + cpi - cmi) / (2.0 * pi * l) +
                       (ad * l / 4.0) * (bmi + bpi) + (bpi - bmi) * U;
 
     // Eq. 27, moment about the midchord per unit density (counter-clockwise positive).
-    const double M = (pi / 128.0) * l * l * l * l * kin.alpha_ddot - (pi / 4.0) * l * l * U * (uc + Vt) +
-                     (l / 2.0) * (uc + Vt) * wc.a1.real() + (l / 2.0) * (bmi + bpi - wc.a1.imag()) * U -
+    const double M = (pi / 128.0) * l * l * l * l * kin.alpha_ddot -
+                     (pi / 4.0) * l * l * U * (uc + Vt) + (l / 2.0) * (uc + Vt) * wc.a1.real() +
+                     (l / 2.0) * (bmi + bpi - wc.a1.imag()) * U -
                      (l * l / 16.0) * (wc.a2_dot.real() + 2.0 * ad * wc.a2.imag()) +
                      (Gb / (2.0 * pi) + ad * l * l / 8.0) * (bpi - bmi) +
                      (-2.0 * bmr * bmi - 2.0 * bpr * bpi + cpi + cmi - wc.d.imag()) / (4.0 * pi);
@@ -88,12 +90,14 @@ Loads impulse_loads(const FlowParams& flow, const PlateKinematics& kin, const Vo
         }
     }
     const double U = flow.u_inf * std::sin(kin.alpha + flow.beta) - kin.V_n();
-    const double U_dot = flow.u_inf * std::cos(kin.alpha + flow.beta) * kin.alpha_dot - kin.V_n_dot();
+    const double U_dot =
+        flow.u_inf * std::cos(kin.alpha + flow.beta) * kin.alpha_dot - kin.V_n_dot();
     const cplx Q = (pi / 4.0) * l * l * U + (l / (4.0 * R)) * S;
     const cplx Q_dot = (pi / 4.0) * l * l * U_dot + (l / (4.0 * R)) * S_dot;
     const cplx P = -n * Q; // impulse per unit density
     // F = -dP/dt, plus the lift of the initial body circulation.
-    const cplx F = n * (Q_dot - k_i * kin.alpha_dot * Q) + k_i * flow.Gamma_b0 * (kin.H_dot - u_inf) + corr_force;
+    const cplx F = n * (Q_dot - k_i * kin.alpha_dot * Q) +
+                   k_i * flow.Gamma_b0 * (kin.H_dot - u_inf) + corr_force;
     const double M = (pi / 128.0) * l * l * l * l * kin.alpha_ddot + ang -
                      std::imag(std::conj(kin.H_dot - u_inf) * P) + corr_moment;
     Loads out;
@@ -113,7 +117,8 @@ Loads nascent_vortex_loads(const FlowParams& flow, const PlateKinematics& kin, c
     const cplx slip = u_local - x_dot;
     const cplx dF = n * (l / (4.0 * R)) * gamma_n_dot * (zeta_n - R * R / std::conj(zeta_n)) -
                     k_i * gamma_n * slip;
-    const double g = 0.5 * std::norm(r) - (l * l * R * R / 16.0) * std::real(1.0 / (zeta_n * zeta_n));
+    const double g =
+        0.5 * std::norm(r) - (l * l * R * R / 16.0) * std::real(1.0 / (zeta_n * zeta_n));
     const double dM = gamma_n_dot * (g - l * l / 16.0) - gamma_n * std::real(std::conj(r) * slip);
     Loads out;
     out.Fn = flow.rho * std::real(dF * std::conj(n));
@@ -123,7 +128,9 @@ Loads nascent_vortex_loads(const FlowParams& flow, const PlateKinematics& kin, c
     return out;
 }
 
-WakeEvaluator::WakeEvaluator(std::size_t capacity) { reserve(capacity); }
+WakeEvaluator::WakeEvaluator(std::size_t capacity) {
+    reserve(capacity);
+}
 
 void WakeEvaluator::reserve(std::size_t cap) {
     for (auto* v : {&m_zr, &m_zi, &m_img_r, &m_img_i, &m_kr, &m_ki, &m_tr, &m_ti, &m_ux, &m_uz,
@@ -134,7 +141,7 @@ void WakeEvaluator::reserve(std::size_t cap) {
 }
 
 double WakeEvaluator::locate(const FlowParams& flow, const PlateKinematics& kin, const Input& in,
-                            std::size_t kutta_count) {
+                             std::size_t kutta_count) {
     const std::size_t n = in.n, nm = in.n_moving;
     reserve(n); // no-op once sized to the case's final vortex count
     m_n = n;
@@ -249,9 +256,16 @@ void WakeEvaluator::finish(const FlowParams& flow, const PlateKinematics& kin, c
 }
 
 VortexArrays WakeEvaluator::arrays(const double* gamma, bool with_local) const {
-    return VortexArrays{m_zr.data(),  m_zi.data(),  m_zdr.data(), m_zdi.data(),
-                        m_ux.data(),  m_uz.data(),  with_local ? m_lx.data() : nullptr,
-                        with_local ? m_lz.data() : nullptr, gamma, m_n};
+    return VortexArrays{m_zr.data(),
+                        m_zi.data(),
+                        m_zdr.data(),
+                        m_zdi.data(),
+                        m_ux.data(),
+                        m_uz.data(),
+                        with_local ? m_lx.data() : nullptr,
+                        with_local ? m_lz.data() : nullptr,
+                        gamma,
+                        m_n};
 }
 
 cplx WakeEvaluator::conj_velocity_circle(const FlowParams& flow, const PlateKinematics& kin,

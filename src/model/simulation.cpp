@@ -3,8 +3,8 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
-#include <cmath>
 #include <charconv>
+#include <cmath>
 #include <limits>
 #include <string>
 
@@ -20,7 +20,9 @@ constexpr double k_deg = k_pi / 180.0;
 // ends, which removes the O(dt^1/2) error of the bound circulation (docs/numerics.md).
 constexpr double k_shed_fraction = 0.3027218285983679;
 
-bool finite(double v) { return std::isfinite(v); }
+bool finite(double v) {
+    return std::isfinite(v);
+}
 
 // delta of zeta* = R (1 + delta) that puts the nascent vortex a distance eps behind the
 // trailing edge: l delta^2 / (4 (1 + delta)) = eps.
@@ -75,7 +77,8 @@ Simulation::Simulation(const CaseSpec& spec) : m_spec(spec) {
 
     // Everything the time loop touches is sized once: one vortex per step plus the nascent.
     const std::size_t cap = static_cast<std::size_t>(m_steps) + 3;
-    for (auto* v : {&m_x, &m_z, &m_g, &m_x0, &m_z0, &m_xs, &m_zs, &m_ax, &m_az}) v->assign(cap, 0.0);
+    for (auto* v : {&m_x, &m_z, &m_g, &m_x0, &m_z0, &m_xs, &m_zs, &m_ax, &m_az})
+        v->assign(cap, 0.0);
     m_eval.reserve(cap);
     m_input.flat_wake = spec.solver.wake == WakeModel::flat;
     m_input.vortex_core = spec.solver.vortex_core;
@@ -128,9 +131,10 @@ StageResult Simulation::evaluate(double t, const SectionState& s, double* x, dou
         // follows the state inside the step. It starts each step from zero, which the Kutta
         // condition of the previous step's end already gives (set exactly, not to round-off,
         // because the vortex released then sits on the same circle point).
-        r.Gamma_n = nascent_zero ? 0.0
-                                 : -(k_pi * m_flow.chord * kutta_Ue(m_flow, kin) + m_flow.Gamma_b0 + W) /
-                                       kappa_star;
+        r.Gamma_n =
+            nascent_zero
+                ? 0.0
+                : -(k_pi * m_flow.chord * kutta_Ue(m_flow, kin) + m_flow.Gamma_b0 + W) / kappa_star;
         m_g[nf] = r.Gamma_n;
     }
     m_eval.finish(m_flow, kin, m_input);
@@ -141,14 +145,16 @@ StageResult Simulation::evaluate(double t, const SectionState& s, double* x, dou
     double kappa_rate_sum = 0.0;
     if (m_stage_kutta)
         for (std::size_t j = 0; j < nf; ++j)
-            kappa_rate_sum += m_g[j] * kutta_kappa_rate(m_eval.zeta(j), m_eval.zeta_rate(j), m_flow.R);
+            kappa_rate_sum +=
+                m_g[j] * kutta_kappa_rate(m_eval.zeta(j), m_eval.zeta_rate(j), m_flow.R);
 
     // Loads for given accelerations: affine in (dV_n/dt, alpha_ddot).
     auto loads_for = [&](const PlateKinematics& k, double& gamma_dot) {
         Loads L = closed_form_loads(m_flow, k, wc);
         gamma_dot = 0.0;
         if (m_stage_kutta) {
-            gamma_dot = -(k_pi * m_flow.chord * kutta_Ue_rate(m_flow, k) + kappa_rate_sum) / kappa_star;
+            gamma_dot =
+                -(k_pi * m_flow.chord * kutta_Ue_rate(m_flow, k) + kappa_rate_sum) / kappa_star;
             const Loads d = nascent_vortex_loads(m_flow, k, m_zeta_star, r.Gamma_n, gamma_dot,
                                                  m_eval.local_velocity(nf), m_eval.velocity(nf));
             L.Fn += d.Fn, L.Ft += d.Ft, L.M += d.M;
@@ -175,9 +181,10 @@ StageResult Simulation::evaluate(double t, const SectionState& s, double* x, dou
         const double nx = nrm.real(), nz = nrm.imag(), tx = tau.real(), tz = tau.imag();
         Eigen::Matrix3d A;
         Eigen::Vector3d b;
-        A << m_mass - (nx * aF * nx + tx * aT * nx), -(nx * aF * nz + tx * aT * nz), -(nx * bF + tx * bT),
-            -(nz * aF * nx + tz * aT * nx), m_mass - (nz * aF * nz + tz * aT * nz), -(nz * bF + tz * bT),
-            aM * nx, aM * nz, m_inertia + bM;
+        A << m_mass - (nx * aF * nx + tx * aT * nx), -(nx * aF * nz + tx * aT * nz),
+            -(nx * bF + tx * bT), -(nz * aF * nx + tz * aT * nx),
+            m_mass - (nz * aF * nz + tz * aT * nz), -(nz * bF + tz * bT), aM * nx, aM * nz,
+            m_inertia + bM;
         b << nx * L0.Fn + tx * L0.Ft - m_mass * m_wx * m_wx * (s.Hx - m_Hx_e) - m_cx * s.Hx_dot,
             nz * L0.Fn + tz * L0.Ft - m_mass * m_wz * m_wz * (s.Hz - m_Hz_e) - m_cz * s.Hz_dot,
             -L0.M - m_inertia * m_wa * m_wa * (s.alpha - m_alpha_e) - m_ca * s.alpha_dot;
@@ -256,13 +263,15 @@ CaseOutcome Simulation::run(Observer& observer, const std::atomic<bool>* stop) {
         const double W = m_eval.locate(m_flow, k, m_input, m_n_free);
         const cplx xs = map.to_physical(m_zeta_star);
         m_x[m_n_free] = xs.real(), m_z[m_n_free] = xs.imag();
-        m_g[m_n_free] = -(k_pi * m_flow.chord * kutta_Ue(m_flow, k) + m_flow.Gamma_b0 + W) / kappa_star;
+        m_g[m_n_free] =
+            -(k_pi * m_flow.chord * kutta_Ue(m_flow, k) + m_flow.Gamma_b0 + W) / kappa_star;
         ++m_n_free;
     };
     auto derivative = [&](const StageResult& r) {
         SectionState d;
         d.Hx = r.kin.H_dot.real(), d.Hz = r.kin.H_dot.imag(), d.alpha = r.kin.alpha_dot;
-        d.Hx_dot = r.kin.H_ddot.real(), d.Hz_dot = r.kin.H_ddot.imag(), d.alpha_dot = r.kin.alpha_ddot;
+        d.Hx_dot = r.kin.H_ddot.real(), d.Hz_dot = r.kin.H_ddot.imag(),
+        d.alpha_dot = r.kin.alpha_ddot;
         return d;
     };
     auto axpy = [](const SectionState& a, double h, const SectionState& d) {
@@ -304,9 +313,10 @@ CaseOutcome Simulation::run(Observer& observer, const std::atomic<bool>* stop) {
             const double dH = std::abs(cplx(s.Hx - m_Hx_e, s.Hz - m_Hz_e));
             if (da > max_alpha || dH > max_H) {
                 out.status = CaseStatus::diverged;
-                out.message = (da > max_alpha ? "|alpha - alpha_e| = " + fmt_double(da / k_deg) + " deg"
-                                              : "|H - H_e| = " + fmt_double(dH) + " m") +
-                              " passed the divergence bound at t = " + fmt_double(t) + " s";
+                out.message =
+                    (da > max_alpha ? "|alpha - alpha_e| = " + fmt_double(da / k_deg) + " deg"
+                                    : "|H - H_e| = " + fmt_double(dH) + " m") +
+                    " passed the divergence bound at t = " + fmt_double(t) + " s";
                 out.steps = step;
                 if (!(step % hist_every == 0 || last)) observer.history(sample(t, r1, Fn_rk, M_rk));
                 return out;
@@ -338,7 +348,9 @@ CaseOutcome Simulation::run(Observer& observer, const std::atomic<bool>* stop) {
             for (std::size_t j = 0; j < nf; ++j) {
                 const cplx u = m_eval.velocity(j);
                 m_ax[j] += stage_w[k] * u.real(), m_az[j] += stage_w[k] * u.imag();
-                if (k < 2) m_xs[j] = m_x0[j] + next_h[k] * u.real(), m_zs[j] = m_z0[j] + next_h[k] * u.imag();
+                if (k < 2)
+                    m_xs[j] = m_x0[j] + next_h[k] * u.real(),
+                    m_zs[j] = m_z0[j] + next_h[k] * u.imag();
             }
             if (k < 2) ss = axpy(s0, next_h[k], dk);
         }

@@ -31,7 +31,8 @@ constexpr std::size_t kSourceBlock = 1024;
 constexpr std::size_t kTargets = 4;
 
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(WAKESWEEP_NO_CLONES)
-#define WAKESWEEP_KERNEL_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#define WAKESWEEP_KERNEL_CLONES                                                                    \
+    __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #else
 #define WAKESWEEP_KERNEL_CLONES
 #endif
@@ -95,9 +96,12 @@ int isa_probe() {
 
 const char* cauchy_sum_isa() {
     switch (isa_probe()) {
-    case 2: return "x86-64-v4 (AVX-512)";
-    case 1: return "x86-64-v3 (AVX2)";
-    default: return "baseline";
+    case 2:
+        return "x86-64-v4 (AVX-512)";
+    case 1:
+        return "x86-64-v3 (AVX2)";
+    default:
+        return "baseline";
     }
 }
 

@@ -9,7 +9,8 @@
 //   B = i alpha_dot R^2 l^2 / 16, Gamma_b = Gamma_b0 - sum_j Gamma_j.
 // Kutta condition dw/dzeta(+R) = 0 (Eq. 20 in Kelvin-consistent form):
 //   pi l U_e + Gamma_b0 + sum_j Gamma_j kappa(zeta_j) = 0,
-//   kappa(zeta) = (R^2 - |zeta|^2) / |R - zeta|^2,  U_e = u_inf sin(alpha+beta) - V_n + alpha_dot l/4.
+//   kappa(zeta) = (R^2 - |zeta|^2) / |R - zeta|^2,  U_e = u_inf sin(alpha+beta) - V_n + alpha_dot
+//   l/4.
 
 #include "wakesweep/model/conformal_map.hpp"
 #include "wakesweep/model/vortex_sums.hpp"
@@ -29,11 +30,11 @@ struct FlowParams {
 };
 
 struct PlateKinematics {
-    cplx H{0, 0};        // midchord [m]
-    cplx H_dot{0, 0};    // [m/s]
-    cplx H_ddot{0, 0};   // [m/s^2]
-    double alpha = 0;     // clockwise positive [rad]
-    double alpha_dot = 0; // [rad/s]
+    cplx H{0, 0};          // midchord [m]
+    cplx H_dot{0, 0};      // [m/s]
+    cplx H_ddot{0, 0};     // [m/s^2]
+    double alpha = 0;      // clockwise positive [rad]
+    double alpha_dot = 0;  // [rad/s]
     double alpha_ddot = 0; // [rad/s^2]
 
     ConformalMap map(const FlowParams& f) const { return ConformalMap{f.chord, f.R, H, alpha}; }
@@ -49,27 +50,29 @@ struct PlateKinematics {
 // Wake coefficients of Eq. 23 (no conjugate in b-+; a_dot follows the vortices at frozen
 // strengths).
 struct WakeCoefficients {
-    cplx a1{0, 0}, a2{0, 0};         // a^(k) = R^k sum Gamma_j / zeta_j^k
-    cplx a1_dot{0, 0}, a2_dot{0, 0}; // their rates following the vortices
+    cplx a1{0, 0}, a2{0, 0};          // a^(k) = R^k sum Gamma_j / zeta_j^k
+    cplx a1_dot{0, 0}, a2_dot{0, 0};  // their rates following the vortices
     cplx b_minus{0, 0}, b_plus{0, 0}; // R sum Gamma_j / (zeta_j -+ R)
     cplx c_minus{0, 0}, c_plus{0, 0}; // 2R^2 sum_jk G_j G_k / ((conj z_j -+ R)(z_k - R^2/conj z_j))
-    cplx d{0, 0};                    // 2R^2 sum_jk G_j G_k / (conj z_j (z_k - R^2/conj z_j))
-    double Gamma_b = 0;              // body circulation [m^2/s]
-    cplx dw_te{0, 0};                // dw/dzeta at zeta = +R (zero when Kutta holds)
-    cplx dw_le{0, 0};                // dw/dzeta at zeta = -R
+    cplx d{0, 0};                     // 2R^2 sum_jk G_j G_k / (conj z_j (z_k - R^2/conj z_j))
+    double Gamma_b = 0;               // body circulation [m^2/s]
+    cplx dw_te{0, 0};                 // dw/dzeta at zeta = +R (zero when Kutta holds)
+    cplx dw_le{0, 0};                 // dw/dzeta at zeta = -R
 };
 
 // Loads per unit span. Fn, Ft: pressure force components along n and tau (Ft = -F_tau of
 // Eq. 25); M: moment about the midchord, counter-clockwise positive (the paper's sign).
 struct Loads {
-    double Fn = 0;                   // [N/m]
-    double Ft = 0;                   // [N/m]
-    double M = 0;                    // counter-clockwise positive [N]
-    double leading_edge_suction = 0; // pi rho R^2 |w'(-R)|^2 / l along +tau [N/m]
+    double Fn = 0;                    // [N/m]
+    double Ft = 0;                    // [N/m]
+    double M = 0;                     // counter-clockwise positive [N]
+    double leading_edge_suction = 0;  // pi rho R^2 |w'(-R)|^2 / l along +tau [N/m]
     double trailing_edge_suction = 0; // pi rho R^2 |w'(+R)|^2 / l, = F_tau of Eq. 25 [N/m]
-    double tangential_total = 0;     // total force along tau, suction included (impulse route) [N/m]
+    double tangential_total = 0; // total force along tau, suction included (impulse route) [N/m]
 
-    cplx pressure_force(double alpha) const { return Fn * plate_normal(alpha) + Ft * plate_tau(alpha); }
+    cplx pressure_force(double alpha) const {
+        return Fn * plate_normal(alpha) + Ft * plate_tau(alpha);
+    }
 };
 
 // The paper's closed form (Eqs. 24-27) with its time-derivative terms restored.
@@ -78,11 +81,15 @@ Loads closed_form_loads(const FlowParams& flow, const PlateKinematics& kin,
 
 // A vortex of the wake as the impulse route needs it.
 struct VortexArrays {
-    const double* zeta_re; const double* zeta_im;       // circle-plane positions
-    const double* zdot_re; const double* zdot_im;       // circle-plane rates
-    const double* xdot_re; const double* xdot_im;       // physical velocities [m/s]
-    const double* uloc_re; const double* uloc_im;       // local (force-free) velocities, may be null
-    const double* gamma;                                // circulations [m^2/s]
+    const double* zeta_re;
+    const double* zeta_im; // circle-plane positions
+    const double* zdot_re;
+    const double* zdot_im; // circle-plane rates
+    const double* xdot_re;
+    const double* xdot_im; // physical velocities [m/s]
+    const double* uloc_re;
+    const double* uloc_im; // local (force-free) velocities, may be null
+    const double* gamma;   // circulations [m^2/s]
     std::size_t n;
 };
 
@@ -134,7 +141,9 @@ class WakeEvaluator {
     // held at given circle-plane positions, e.g. a nascent vortex: pass their zeta in
     // fixed_zeta). Computes everything for loads and convection.
     struct Input {
-        const double* x; const double* z; const double* gamma;
+        const double* x;
+        const double* z;
+        const double* gamma;
         std::size_t n;          // all vortices
         std::size_t n_moving;   // the first n_moving are convected
         const cplx* fixed_zeta; // circle positions of the n - n_moving held vortices (may be null)
@@ -172,13 +181,13 @@ class WakeEvaluator {
 
   private:
     std::size_t m_n = 0;
-    std::vector<double> m_zr, m_zi;           // zeta
+    std::vector<double> m_zr, m_zi;                // zeta
     std::vector<double> m_src_r, m_src_i, m_src_g; // sources: vortices then images
-    std::vector<double> m_img_r, m_img_i;     // R^2 / conj(zeta)
-    std::vector<double> m_kr, m_ki;           // Cauchy sums at the vortices
-    std::vector<double> m_tr, m_ti;           // Cauchy sums of the vortices at the images
-    std::vector<double> m_ux, m_uz, m_lx, m_lz; // convection and local velocities
-    std::vector<double> m_zdr, m_zdi;         // zeta rates
+    std::vector<double> m_img_r, m_img_i;          // R^2 / conj(zeta)
+    std::vector<double> m_kr, m_ki;                // Cauchy sums at the vortices
+    std::vector<double> m_tr, m_ti;                // Cauchy sums of the vortices at the images
+    std::vector<double> m_ux, m_uz, m_lx, m_lz;    // convection and local velocities
+    std::vector<double> m_zdr, m_zdi;              // zeta rates
     WakeCoefficients m_coef;
     const double* m_gamma = nullptr;
 };

@@ -29,13 +29,13 @@ struct EquilibriumSpec {
 };
 
 struct SectionSpec {
-    double chord = 1.0;       // l [m]
-    double sigma = 0.1;       // (pi/4) l^2 rho / m, added-mass ratio, Eq. 29 [-]
-    double mu = 0.05;         // (pi/128) l^4 rho / J_alpha, added-inertia ratio, Eq. 29 [-]
-    double f_x_hz = 12.5;     // uncoupled lag frequency omega_x / 2 pi [Hz]
-    double f_z_hz = 2.5;      // uncoupled plunge frequency omega_z / 2 pi [Hz]
-    double f_alpha_hz = 5.0;  // uncoupled pitch frequency omega_alpha / 2 pi [Hz]
-    DampingSpec damping;      // structural damping ratios
+    double chord = 1.0;      // l [m]
+    double sigma = 0.1;      // (pi/4) l^2 rho / m, added-mass ratio, Eq. 29 [-]
+    double mu = 0.05;        // (pi/128) l^4 rho / J_alpha, added-inertia ratio, Eq. 29 [-]
+    double f_x_hz = 12.5;    // uncoupled lag frequency omega_x / 2 pi [Hz]
+    double f_z_hz = 2.5;     // uncoupled plunge frequency omega_z / 2 pi [Hz]
+    double f_alpha_hz = 5.0; // uncoupled pitch frequency omega_alpha / 2 pi [Hz]
+    DampingSpec damping;     // structural damping ratios
     EquilibriumSpec equilibrium;
 };
 
@@ -76,7 +76,8 @@ struct FreeDofs {
 struct MotionSpec {
     MotionType type = MotionType::prescribed;
     InitialSpec initial;
-    // prescribed: alpha(t) = alpha0 + A sin(2 pi f t + phi), Hz(t) = Hz0 + A_h sin(2 pi f_h t + phi_h)
+    // prescribed: alpha(t) = alpha0 + A sin(2 pi f t + phi), Hz(t) = Hz0 + A_h sin(2 pi f_h t +
+    // phi_h)
     PitchSpec pitch;
     PlungeSpec plunge;
     FreeDofs free; // aeroelastic: the degrees of freedom that move
@@ -88,8 +89,8 @@ struct DivergenceSpec {
 };
 
 struct SolverSpec {
-    double dt = 1.0e-3;   // time step [s]
-    double t_end = 1.0;   // final time [s]
+    double dt = 1.0e-3; // time step [s]
+    double t_end = 1.0; // final time [s]
     WakeModel wake = WakeModel::free;
     double vortex_core = 0.0; // Lamb-Oseen core radius, vortex-vortex terms only; 0 = point [m]
     SheddingScheme shedding = SheddingScheme::stage_kutta;

@@ -57,7 +57,11 @@ struct ConformalMap {
 
 // Plate axes (Eq. 12): tau = -conj(chi) towards the leading edge, n = i conj(chi) the upper
 // normal.
-inline cplx plate_tau(double alpha) { return -cplx(std::cos(alpha), -std::sin(alpha)); }
-inline cplx plate_normal(double alpha) { return cplx(0.0, 1.0) * cplx(std::cos(alpha), -std::sin(alpha)); }
+inline cplx plate_tau(double alpha) {
+    return -cplx(std::cos(alpha), -std::sin(alpha));
+}
+inline cplx plate_normal(double alpha) {
+    return cplx(0.0, 1.0) * cplx(std::cos(alpha), -std::sin(alpha));
+}
 
 } // namespace wakesweep::model

@@ -31,20 +31,24 @@ struct HistorySample {
 
 // A wake snapshot: physical positions and circulations of every wake vortex.
 struct WakeSnapshot {
-    double time = 0;                 // [s]
-    std::span<const double> x;       // [m]
-    std::span<const double> z;       // [m]
-    std::span<const double> gamma;   // circulation, counter-clockwise positive [m^2/s]
+    double time = 0;               // [s]
+    std::span<const double> x;     // [m]
+    std::span<const double> z;     // [m]
+    std::span<const double> gamma; // circulation, counter-clockwise positive [m^2/s]
 };
 
 enum class CaseStatus { completed, diverged, failed, interrupted };
 
 inline const char* to_string(CaseStatus s) {
     switch (s) {
-    case CaseStatus::completed: return "completed";
-    case CaseStatus::diverged: return "diverged";
-    case CaseStatus::failed: return "failed";
-    case CaseStatus::interrupted: return "interrupted";
+    case CaseStatus::completed:
+        return "completed";
+    case CaseStatus::diverged:
+        return "diverged";
+    case CaseStatus::failed:
+        return "failed";
+    case CaseStatus::interrupted:
+        return "interrupted";
     }
     return "failed";
 }

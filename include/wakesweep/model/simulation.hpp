@@ -23,11 +23,11 @@ struct SectionState {
 
 // The loads and rates one Runge-Kutta stage sees.
 struct StageResult {
-    PlateKinematics kin;      // accelerations included
-    Loads loads;              // Fn, Ft, M (counter-clockwise), suctions
-    double Gamma_b = 0;       // [m^2/s]
-    double Gamma_n = 0;       // nascent strength (stage_kutta) [m^2/s]
-    double Gamma_n_dot = 0;   // its rate [m^2/s^2]
+    PlateKinematics kin;    // accelerations included
+    Loads loads;            // Fn, Ft, M (counter-clockwise), suctions
+    double Gamma_b = 0;     // [m^2/s]
+    double Gamma_n = 0;     // nascent strength (stage_kutta) [m^2/s]
+    double Gamma_n_dot = 0; // its rate [m^2/s^2]
 };
 
 class Simulation {
@@ -37,16 +37,15 @@ class Simulation {
     // Runs to t_end, reporting to the observer. `stop` is polled every step (SIGTERM).
     CaseOutcome run(Observer& observer, const std::atomic<bool>* stop = nullptr);
 
-    double shed_offset() const { return m_delta; }     // delta of zeta* = R (1 + delta)
-    std::int64_t steps() const { return m_steps; }     // number of time steps
+    double shed_offset() const { return m_delta; } // delta of zeta* = R (1 + delta)
+    std::int64_t steps() const { return m_steps; } // number of time steps
     const FlowParams& flow() const { return m_flow; }
     // Mass and inertia per unit span from sigma and mu (Eq. 29) [kg/m], [kg m].
     double mass() const { return m_mass; }
     double inertia() const { return m_inertia; }
 
   private:
-    StageResult evaluate(double t, const SectionState& s, double* x, double* z,
-                         bool nascent_zero);
+    StageResult evaluate(double t, const SectionState& s, double* x, double* z, bool nascent_zero);
     PlateKinematics prescribed(double t) const;
     void accelerations(const SectionState& s, PlateKinematics& kin, StageResult& r);
     HistorySample sample(double t, const StageResult& r, double Fn_rk, double M_rk) const;
