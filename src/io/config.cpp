@@ -399,9 +399,9 @@ void collect(const YAML::Node& map, const std::string& prefix, const std::string
         prefix.empty() ? fmt::format("one of the top-level keys {}", join_list(siblings))
                        : fmt::format("one of the keys of '{}': {}", prefix, join_list(siblings));
     std::map<std::string, YAML::Mark> seen;
-    for (auto it = map.begin(); it != map.end(); ++it) {
-        const YAML::Node& key = it->first;
-        const YAML::Node& value = it->second;
+    for (const auto& pair : map) { // not it->first: that refers into a temporary
+        const YAML::Node key = pair.first;
+        const YAML::Node value = pair.second;
         if (!key.IsScalar())
             fail(file, key.Mark(),
                  fmt::format("{} used as a key{}", describe(key),

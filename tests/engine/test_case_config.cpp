@@ -10,7 +10,6 @@
 #include <fstream>
 #include <limits>
 #include <optional>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -497,17 +496,19 @@ TEST_CASE("every file of the bad-case corpus is rejected at the stated position"
     std::sort(files.begin(), files.end());
     REQUIRE(files.size() >= 45); // the corpus is there (one file per error kind)
 
-    const std::regex expect_line(R"(# expect: (\d+):(\d+))");
     for (const fs::path& path : files) {
         INFO(path.filename().string());
         std::ifstream in(path);
         std::string first, second;
         std::getline(in, first);
         std::getline(in, second);
-        std::smatch m;
-        REQUIRE(std::regex_match(first, m, expect_line));
-        const int line = std::stoi(m[1]);
-        const int column = std::stoi(m[2]);
+        int line = 0;
+        int column = 0;
+        char colon = 0;
+        std::istringstream expect(first);
+        std::string hash, label;
+        expect >> hash >> label >> line >> colon >> column;
+        REQUIRE((hash == "#" && label == "expect:" && colon == ':' && line > 0 && column > 0));
         const std::string prefix = "# message: ";
         REQUIRE(second.rfind(prefix, 0) == 0);
         std::vector<std::string> messages;
