@@ -81,14 +81,16 @@ struct Column {
     std::size_t buffered() const { return spec->integer ? integers.size() : reals.size(); }
 };
 
-// Datasets sharing one unlimited dimension, buffered and written in whole chunks.
+// Datasets sharing one unlimited dimension, buffered and written in whole chunks. Each table
+// creates its datasets when it first writes, so that their chunk can fit a short case.
 class Table {
   public:
     // coordinate: the first column is the dimension's coordinate variable (its scale);
-    // otherwise a netCDF dimension without variable named `dimension` is made.
-    Table(std::span<const ColumnSpec> specs, std::string dimension, bool coordinate,
-          std::size_t chunk)
-        : m_dimension(std::move(dimension)), m_coordinate(coordinate),
+    // otherwise a netCDF dimension without variable named `dimension` is made in `where` now,
+    // so that the dimensions of a group come first and in a fixed order.
+    Table(const hdf5::Location& where, std::span<const ColumnSpec> specs, std::string dimension,
+          bool coordinate, std::size_t chunk)
+        : m_where(&where), m_dimension(std::move(dimension)), m_coordinate(coordinate),
           m_chunk(std::max<std::size_t>(chunk, 1)) {
         for (const ColumnSpec& spec : specs) {
             Column column;
@@ -99,6 +101,8 @@ class Table {
                 column.reals.reserve(m_chunk);
             m_columns.push_back(std::move(column));
         }
+        if (!m_coordinate)
+            m_dimension_dataset = hdf5::create_netcdf_dimension(where, m_dimension, 0, true);
     }
 
     Column& column(std::size_t i) { return m_columns[i]; }
@@ -106,19 +110,19 @@ class Table {
     bool full() const { return buffered() >= m_chunk; }
     std::uint64_t written() const { return m_written; }
 
-    // exact: the table is complete, so a chunk holds exactly what is buffered (a short case
-    // then takes no more room than its data).
-    void create(const hdf5::Location& where, bool exact) {
+    // Creates the datasets (once). exact: the table is complete, so a chunk holds exactly what
+    // is buffered and a short case takes no more room than its data.
+    void create(bool exact) {
+        if (m_created) return;
         const hsize_t chunk =
             exact ? std::clamp<hsize_t>(buffered(), 1, m_chunk) : static_cast<hsize_t>(m_chunk);
-        if (!m_coordinate)
-            m_dimension_dataset = hdf5::create_netcdf_dimension(where, m_dimension, 0, true);
         hdf5::ChunkedOptions options;
         options.chunk = chunk;
         for (Column& column : m_columns) {
             const ColumnSpec& spec = *column.spec;
-            column.dataset = spec.integer ? where.create_chunked<std::int64_t>(spec.name, options)
-                                          : where.create_chunked<double>(spec.name, options);
+            column.dataset = spec.integer
+                                 ? m_where->create_chunked<std::int64_t>(spec.name, options)
+                                 : m_where->create_chunked<double>(spec.name, options);
             column.dataset.set_attribute("units", spec.units);
             column.dataset.set_attribute("long_name", spec.long_name);
             if (spec.sample_dimension != nullptr)
@@ -128,11 +132,13 @@ class Table {
         if (m_coordinate) scale.make_scale(m_dimension);
         for (std::size_t i = m_coordinate ? 1 : 0; i < m_columns.size(); ++i)
             m_columns[i].dataset.attach_scale(scale, 0);
+        m_created = true;
     }
 
     // Writes the buffered rows: all of them, or only whole chunks (so that every write but the
     // last covers whole chunks and HDF5 never rereads one).
     void flush(bool all) {
+        create(all);
         const std::size_t n = all ? buffered() : buffered() / m_chunk * m_chunk;
         if (n == 0) return;
         for (Column& column : m_columns) {
@@ -162,8 +168,10 @@ class Table {
         values.erase(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(n));
     }
 
+    const hdf5::Location* m_where;
     std::string m_dimension;
     bool m_coordinate;
+    bool m_created = false;
     std::size_t m_chunk;
     std::vector<Column> m_columns;
     hdf5::DataSet m_dimension_dataset;
@@ -202,28 +210,16 @@ struct CaseWriter::Impl {
     Table history;
     Table snapshots;
     Table vortices;
-    bool created = false;
 
     Impl(std::string part_path, const CaseWriterOptions& opts)
         : options(opts), part(std::move(part_path)), file(hdf5::File::create(part)),
-          history(k_history_columns, "time", true, opts.history_chunk),
-          snapshots(k_snapshot_columns, "snapshot", false, opts.snapshot_chunk),
-          vortices(k_vortex_columns, "vortex", false, opts.vortex_chunk) {}
+          wake_group(file.create_group("wake")),
+          history(file, k_history_columns, "time", true, opts.history_chunk),
+          snapshots(wake_group, k_snapshot_columns, "snapshot", false, opts.snapshot_chunk),
+          vortices(wake_group, k_vortex_columns, "vortex", false, opts.vortex_chunk) {}
 
-    // All datasets at once, in a fixed order whatever table fills first.
-    void create(bool exact) {
-        if (created) return;
-        history.create(file, exact);
-        wake_group = file.create_group("wake");
-        snapshots.create(wake_group, exact);
-        vortices.create(wake_group, exact);
-        created = true;
-    }
-
-    void flush_if_full(Table& table) {
-        if (!table.full()) return;
-        create(false);
-        table.flush(false);
+    static void flush_if_full(Table& table) {
+        if (table.full()) table.flush(false);
     }
 
     void close() {
@@ -300,7 +296,6 @@ void CaseWriter::finish(const model::CaseOutcome& outcome, const CaseMetadata& m
     require_open(m_impl.get(), m_path);
     try {
         Impl& impl = *m_impl;
-        impl.create(true);
         impl.history.flush(true);
         impl.snapshots.flush(true);
         impl.vortices.flush(true);

@@ -98,10 +98,11 @@ Handle& Handle::operator=(Handle&& other) noexcept {
     return *this;
 }
 
-void Handle::close() {
+void Handle::close(const std::string& what) {
     if (!valid()) return;
+    silence_errors();
     const hid_t id = std::exchange(m_id, H5I_INVALID_HID);
-    if (m_closer != nullptr && m_closer(id) < 0) fail("close", "identifier");
+    if (m_closer != nullptr && m_closer(id) < 0) fail("close", what);
 }
 
 void Handle::reset() noexcept {

@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace fs = std::filesystem;
@@ -511,6 +512,39 @@ TEST_CASE("case file: 100k history rows and 100 snapshots of 10k vortices are fa
     const io::hdf5::File file = io::hdf5::File::open_read_only((dir / "big.h5").string());
     CHECK(file.open_dataset("M_rk").size() == 100000);
     CHECK(file.open_group("wake").open_dataset("gamma").size() == 1000000);
+}
+
+// Built with += : GCC 12 gives a false -Wrestrict on chains of std::string operator+.
+static fs::path thread_case(const fs::path& dir, int t, int c) {
+    std::string name = "t";
+    name += std::to_string(t);
+    name += '_';
+    name += std::to_string(c);
+    name += ".h5";
+    return dir / name;
+}
+
+TEST_CASE("case file: writers in two threads at once", "[io][case_writer]") {
+    // The study runs one case per worker thread; HDF5 is the thread-safe build (a global lock),
+    // its error handler is per thread (silenced in each).
+    const fs::path dir = scratch("threads");
+    std::vector<std::thread> workers;
+    for (int t = 0; t < 2; ++t)
+        workers.emplace_back([&dir, t] {
+            for (int c = 0; c < 5; ++c) write_case(thread_case(dir, t, c), 3000 + c);
+        });
+    for (std::thread& worker : workers) worker.join();
+    for (int t = 0; t < 2; ++t)
+        for (int c = 0; c < 5; ++c) {
+            const fs::path path = thread_case(dir, t, c);
+            const io::CaseFileInfo info = io::read_case_info(path.string());
+            CHECK(info.ok);
+            CHECK(info.numbers.at("steps") == 3000 + c);
+            const io::hdf5::File file = io::hdf5::File::open_read_only(path.string());
+            const std::vector<double> hx = file.open_dataset("Hx").read<double>();
+            REQUIRE(hx.size() == static_cast<std::size_t>(3000 + c));
+            CHECK(hx.back() == 100.0 * (2999 + c) + 1 + 0.25);
+        }
 }
 
 // netCDF-4 readers. The script asserts dims, variables, values and attributes and exits

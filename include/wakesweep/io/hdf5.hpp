@@ -42,7 +42,7 @@ class Handle {
     hid_t id() const noexcept { return m_id; }
     bool valid() const noexcept { return m_id >= 0; }
     // Closes now; throws if HDF5 reports an error (the destructor swallows it instead).
-    void close();
+    void close(const std::string& what = "identifier");
     void reset() noexcept;
 
   private:
@@ -99,6 +99,8 @@ class AttributeHolder : public Handle {
 
     // Object path for messages ("file.h5:/wake/x").
     const std::string& path() const noexcept { return m_path; }
+    // Closes now, naming the object if HDF5 fails (closing a file writes it out).
+    void close() { Handle::close(m_path); }
 
   protected:
     AttributeHolder(hid_t id, Closer closer, std::string path) noexcept
