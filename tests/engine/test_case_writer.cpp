@@ -346,7 +346,7 @@ TEST_CASE("case file: histories, wake and attributes read back through the C API
     }
 }
 
-TEST_CASE("case file: a short case gets chunks of its own size; an empty one still opens",
+TEST_CASE("case file: a short case gets chunks of its own size, an empty one still opens",
           "[io][case_writer]") {
     const fs::path dir = scratch("short");
     write_case(dir / "short.h5", 3);
@@ -458,7 +458,7 @@ TEST_CASE("read_case_info: good, truncated, garbage, missing and unfinished file
     CHECK(plain.error.find("status") != std::string::npos);
 }
 
-TEST_CASE("hdf5 wrapper: errors name the call and the path; large and empty attributes",
+TEST_CASE("hdf5 wrapper: errors name the call and the path, large and empty attributes",
           "[io][hdf5]") {
     const fs::path dir = scratch("wrapper");
     try {
@@ -478,12 +478,24 @@ TEST_CASE("hdf5 wrapper: errors name the call and the path; large and empty attr
         file.set_attribute("n", std::int64_t{-7});
         file.set_attribute("n", std::int64_t{8}); // replaced
         CHECK_THROWS_AS(file.open_dataset("absent"), std::runtime_error);
+        const std::vector<std::int64_t> ids{4, 5, 6};
+        const io::hdf5::DataSet fixed = file.create_fixed<std::int64_t>("ids", ids);
+        const std::vector<double> two{1.0, 2.0};
+        CHECK_THROWS_AS(fixed.write<double>(two), std::runtime_error); // 2 values into 3
+        const io::hdf5::DataSet axis =
+            file.create_fixed<double>("axis", std::vector{0.0, 1.0, 2.0});
+        axis.make_scale("axis");
+        fixed.attach_scale(axis);
+        CHECK(fixed.is_attached(axis));
+        CHECK(axis.is_scale());
+        CHECK_FALSE(fixed.is_scale());
     }
     const io::hdf5::File file = io::hdf5::File::open_read_only(path);
     CHECK(file.string_attribute("big") == big);
     CHECK(file.string_attribute("empty").empty());
     CHECK(file.int64_attribute("n") == 8);
     CHECK(file.attribute_names() == std::vector<std::string>{"big", "empty", "n"});
+    CHECK(file.open_dataset("ids").read<std::int64_t>() == std::vector<std::int64_t>{4, 5, 6});
 }
 
 TEST_CASE("case file: 100k history rows and 100 snapshots of 10k vortices are fast",
