@@ -168,19 +168,23 @@ void WakeEvaluator::finish(const FlowParams& flow, const PlateKinematics& kin, c
         m_src_r[n + j] = m_img_r[j], m_src_i[n + j] = m_img_i[j], m_src_g[n + j] = -in.gamma[j];
     }
     // Local velocities at every vortex (held ones too: the loads need them).
+    const std::size_t t0 = in.local_velocities ? 0 : nm; // first target of the velocity sum
     const PointsView vortices{m_zr.data(), m_zi.data(), n};
+    const PointsView targets{m_zr.data() + t0, m_zi.data() + t0, n - t0};
     const PointsView sources{m_src_r.data(), m_src_i.data(), 2 * n};
     const PointsView images{m_img_r.data(), m_img_i.data(), n};
     if (in.use_reference_kernel) {
-        cauchy_sum_reference(vortices, sources, m_src_g.data(), m_kr.data(), m_ki.data());
+        cauchy_sum_reference(targets, sources, m_src_g.data(), m_kr.data() + t0, m_ki.data() + t0);
         cauchy_sum_reference(images, vortices, in.gamma, m_tr.data(), m_ti.data());
     } else {
-        cauchy_sum(vortices, sources, m_src_g.data(), m_kr.data(), m_ki.data(), in.kernel);
+        cauchy_sum(targets, sources, m_src_g.data(), m_kr.data() + t0, m_ki.data() + t0, in.kernel);
         cauchy_sum(images, vortices, in.gamma, m_tr.data(), m_ti.data(), in.kernel);
     }
-
     const cplx u_free = flow.u_inf * std::polar(1.0, flow.beta);
-    for (std::size_t j = 0; j < n; ++j) {
+    if (t0 > 0)
+        for (std::size_t j = 0; j < t0; ++j) m_lx[j] = u_free.real(), m_lz[j] = u_free.imag();
+
+    for (std::size_t j = t0; j < n; ++j) {
         const cplx z(m_zr[j], m_zi[j]);
         // Local velocity less the vortex's own singular part, with the Routh correction.
         const cplx w_tilde = dw_body(flow, kin, z) + cplx(m_kr[j], m_ki[j]) / k_2pi_i;
@@ -192,7 +196,7 @@ void WakeEvaluator::finish(const FlowParams& flow, const PlateKinematics& kin, c
         // Lamb-Oseen core as a short-range correction in the physical plane:
         // conj(u) += Gamma_k / (2 pi i d) * (-exp(-|d|^2 / r_c^2)), cut where it is below 1e-16.
         const double rc2 = in.vortex_core * in.vortex_core, cut2 = 37.0 * rc2;
-        for (std::size_t j = 0; j < n; ++j) {
+        for (std::size_t j = t0; j < n; ++j) {
             cplx corr(0, 0);
             for (std::size_t k = 0; k < n; ++k) {
                 const cplx d(in.x[j] - in.x[k], in.z[j] - in.z[k]);

@@ -81,6 +81,7 @@ Simulation::Simulation(const CaseSpec& spec) : m_spec(spec) {
         v->assign(cap, 0.0);
     m_eval.reserve(cap);
     m_input.flat_wake = spec.solver.wake == WakeModel::flat;
+    m_input.local_velocities = !m_input.flat_wake;
     m_input.vortex_core = spec.solver.vortex_core;
     m_input.use_reference_kernel = spec.solver.kernel == KernelKind::reference;
     m_input.kernel.threads = spec.solver.threads;
@@ -157,7 +158,9 @@ StageResult Simulation::evaluate(double t, const SectionState& s, double* x, dou
                 -(k_pi * m_flow.chord * kutta_Ue_rate(m_flow, k) + kappa_rate_sum) / kappa_star;
             const Loads d = nascent_vortex_loads(m_flow, k, m_zeta_star, r.Gamma_n, gamma_dot,
                                                  m_eval.local_velocity(nf), m_eval.velocity(nf));
-            L.Fn += d.Fn, L.Ft += d.Ft, L.M += d.M;
+            // A flat plate carries pressure normal to itself only: the increment's tau part
+            // (from the slip of a held vortex, O(Gamma_n)) is not a load on the plate.
+            L.Fn += d.Fn, L.M += d.M;
         }
         return L;
     };
@@ -213,18 +216,32 @@ StageResult Simulation::evaluate(double t, const SectionState& s, double* x, dou
     return r;
 }
 
-HistorySample Simulation::sample(double t, const StageResult& r, double Fn_rk, double M_rk) const {
+HistorySample Simulation::sample(double t, const StageResult& r, const StepLoads& before,
+                                 const StepLoads& after) const {
     HistorySample h;
     h.time = t;
     h.Hx = r.kin.H.real(), h.Hz = r.kin.H.imag(), h.alpha = r.kin.alpha;
     h.Hx_dot = r.kin.H_dot.real(), h.Hz_dot = r.kin.H_dot.imag(), h.alpha_dot = r.kin.alpha_dot;
     h.Gamma_b = r.Gamma_b;
-    h.Fn = r.loads.Fn, h.Ft = r.loads.Ft;
-    h.leading_edge_suction = r.loads.leading_edge_suction;
-    h.M = -r.loads.M; // nose up positive in outputs
-    const cplx F = r.loads.pressure_force(r.kin.alpha) * std::polar(1.0, -m_flow.beta);
+    StepLoads L;
+    if (before.valid && after.valid) {
+        L.Fn = 0.5 * (before.Fn + after.Fn), L.Ft = 0.5 * (before.Ft + after.Ft);
+        L.M = 0.5 * (before.M + after.M);
+        L.leading_edge_suction = 0.5 * (before.leading_edge_suction + after.leading_edge_suction);
+    } else if (before.valid || after.valid) {
+        L = before.valid ? before : after;
+    } else { // a run that stopped at its first state: the stage loads of that state
+        L.Fn = r.loads.Fn, L.Ft = r.loads.Ft, L.M = r.loads.M;
+        L.leading_edge_suction = r.loads.leading_edge_suction;
+    }
+    h.Fn = L.Fn, h.Ft = L.Ft, h.leading_edge_suction = L.leading_edge_suction;
+    h.M = -L.M; // nose up positive in outputs
+    const cplx F = (L.Fn * plate_normal(r.kin.alpha) + L.Ft * plate_tau(r.kin.alpha)) *
+                   std::polar(1.0, -m_flow.beta);
     h.drag = F.real(), h.lift = F.imag();
-    h.Fn_rk = Fn_rk, h.M_rk = -M_rk;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    h.Fn_rk = before.valid ? before.Fn : nan;
+    h.M_rk = before.valid ? -before.M : nan;
     h.n_vortices = static_cast<std::int64_t>(n_all());
     return h;
 }
@@ -245,7 +262,7 @@ CaseOutcome Simulation::run(Observer& observer, const std::atomic<bool>* stop) {
     const int wake_every = m_spec.output.wake_every;
     const double max_alpha = m_spec.solver.divergence.max_alpha_deg * k_deg;
     const double max_H = m_spec.solver.divergence.max_H;
-    double Fn_rk = std::numeric_limits<double>::quiet_NaN(), M_rk = Fn_rk;
+    StepLoads before; // the step that ended at the current time
 
     auto kin_of = [&](double t, const SectionState& st) {
         if (!m_aeroelastic) return prescribed(t);
@@ -292,9 +309,8 @@ CaseOutcome Simulation::run(Observer& observer, const std::atomic<bool>* stop) {
         }
         if (!m_stage_kutta) shed(t, s); // the paper's fixed-position scheme: shed, then freeze
         const StageResult r1 = evaluate(t, s, m_x.data(), m_z.data(), m_stage_kutta && step > 0);
-        if (step == 0) Fn_rk = r1.loads.Fn, M_rk = r1.loads.M;
         const bool last = step == m_steps;
-        if (step % hist_every == 0 || last) observer.history(sample(t, r1, Fn_rk, M_rk));
+        const bool record = step % hist_every == 0 || last;
         if ((wake_every > 0 && step % wake_every == 0) || last) {
             const std::size_t n = n_all();
             observer.wake(WakeSnapshot{t, {m_x.data(), n}, {m_z.data(), n}, {m_g.data(), n}});
@@ -305,7 +321,7 @@ CaseOutcome Simulation::run(Observer& observer, const std::atomic<bool>* stop) {
             out.status = m_aeroelastic ? CaseStatus::diverged : CaseStatus::failed;
             out.message = "state or loads not finite at t = " + fmt_double(t) + " s";
             out.steps = step;
-            if (!(step % hist_every == 0 || last)) observer.history(sample(t, r1, Fn_rk, M_rk));
+            observer.history(sample(t, r1, before, StepLoads{}));
             return out;
         }
         if (m_aeroelastic) {
@@ -318,11 +334,14 @@ CaseOutcome Simulation::run(Observer& observer, const std::atomic<bool>* stop) {
                                     : "|H - H_e| = " + fmt_double(dH) + " m") +
                     " passed the divergence bound at t = " + fmt_double(t) + " s";
                 out.steps = step;
-                if (!(step % hist_every == 0 || last)) observer.history(sample(t, r1, Fn_rk, M_rk));
+                observer.history(sample(t, r1, before, StepLoads{}));
                 return out;
             }
         }
-        if (last) break;
+        if (last) {
+            observer.history(sample(t, r1, before, StepLoads{}));
+            break;
+        }
 
         // Classical fourth-order Runge-Kutta of wake and structure together.
         const std::size_t nf = m_n_free;
@@ -335,7 +354,12 @@ CaseOutcome Simulation::run(Observer& observer, const std::atomic<bool>* stop) {
             m_ax[j] = u.real(), m_az[j] = u.imag();
             m_xs[j] = m_x0[j] + 0.5 * dt * u.real(), m_zs[j] = m_z0[j] + 0.5 * dt * u.imag();
         }
-        double Fn_sum = r1.loads.Fn, M_sum = r1.loads.M;
+        StepLoads after;
+        auto add_loads = [&after](double w, const Loads& L) {
+            after.Fn += w * L.Fn, after.Ft += w * L.Ft, after.M += w * L.M;
+            after.leading_edge_suction += w * L.leading_edge_suction;
+        };
+        add_loads(1.0 / 6.0, r1.loads);
         SectionState ss = axpy(s0, 0.5 * dt, derivative(r1));
         const double stage_t[3] = {t + 0.5 * dt, t + 0.5 * dt, t + dt};
         const double stage_w[3] = {2.0, 2.0, 1.0};
@@ -343,7 +367,7 @@ CaseOutcome Simulation::run(Observer& observer, const std::atomic<bool>* stop) {
         for (int k = 0; k < 3; ++k) {
             const StageResult rk = evaluate(stage_t[k], ss, m_xs.data(), m_zs.data(), false);
             const SectionState dk = derivative(rk);
-            Fn_sum += stage_w[k] * rk.loads.Fn, M_sum += stage_w[k] * rk.loads.M;
+            add_loads(stage_w[k] / 6.0, rk.loads);
             acc = axpy(acc, stage_w[k], dk);
             for (std::size_t j = 0; j < nf; ++j) {
                 const cplx u = m_eval.velocity(j);
@@ -360,7 +384,9 @@ CaseOutcome Simulation::run(Observer& observer, const std::atomic<bool>* stop) {
         }
         s = axpy(s0, dt / 6.0, acc);
         if (!m_aeroelastic) s = SectionState{};
-        Fn_rk = Fn_sum / 6.0, M_rk = M_sum / 6.0;
+        after.valid = true;
+        if (record) observer.history(sample(t, r1, before, after));
+        before = after;
         if (m_stage_kutta) shed(t + dt, s); // release the nascent vortex with its final strength
         out.steps = step + 1;
     }

@@ -150,6 +150,9 @@ class WakeEvaluator {
         bool flat_wake = false; // convect with the free stream only
         double vortex_core = 0; // Lamb-Oseen radius, vortex-vortex terms in the physical plane [m]
         bool use_reference_kernel = false;
+        // Local velocities of the convected vortices: needed for a free wake; a flat wake
+        // needs them only at the held vortices, which saves two thirds of the work.
+        bool local_velocities = true;
         KernelOptions kernel;
     };
     void evaluate(const FlowParams& flow, const PlateKinematics& kin, const Input& in) {

@@ -8,9 +8,11 @@
 
 namespace wakesweep::model {
 
-// One row of the time histories. Loads are those of the state at `time` (the state at the
-// end of the step, with the wake shed up to then). Units are in the comments; the HDF5
-// datasets carry the same names.
+// One row of the time histories. Kinematics and circulation are those of the state at `time`.
+// The loads are what the equations of motion integrate, centred on `time`: the mean of the
+// Runge-Kutta-weighted stage loads of the step before and the step after it (one of them at
+// the first and last rows); a point-vortex wake makes the load at any single stage saw-tooth
+// with the step (docs/numerics.md). Units are in the comments; HDF5 datasets carry the names.
 struct HistorySample {
     double time = 0;                 // [s]
     double Hx = 0, Hz = 0;           // midchord position [m]
@@ -24,9 +26,10 @@ struct HistorySample {
     double M = 0;                    // moment about the midchord, nose up positive [N]
     double lift = 0;                 // pressure force normal to the free stream [N/m]
     double drag = 0;                 // pressure force along the free stream [N/m]
-    double Fn_rk = 0;                // Runge-Kutta-weighted mean of Fn over the step [N/m]
-    double M_rk = 0;                 // Runge-Kutta-weighted mean of M over the step [N]
-    std::int64_t n_vortices = 0;     // wake vortices, nascent one included [-]
+    double Fn_rk =
+        0; // Runge-Kutta-weighted mean of Fn over the step ending at `time` (NaN at 0) [N/m]
+    double M_rk = 0;             // the same for M [N]
+    std::int64_t n_vortices = 0; // wake vortices, nascent one included [-]
 };
 
 // A wake snapshot: physical positions and circulations of every wake vortex.

@@ -48,7 +48,16 @@ class Simulation {
     StageResult evaluate(double t, const SectionState& s, double* x, double* z, bool nascent_zero);
     PlateKinematics prescribed(double t) const;
     void accelerations(const SectionState& s, PlateKinematics& kin, StageResult& r);
-    HistorySample sample(double t, const StageResult& r, double Fn_rk, double M_rk) const;
+    // Runge-Kutta-weighted mean of the stage loads over one step.
+    struct StepLoads {
+        double Fn = 0, Ft = 0, M = 0, leading_edge_suction = 0;
+        bool valid = false;
+    };
+    // The sample at the state of time t: kinematics and circulation of that state; loads the
+    // mean of the Runge-Kutta-weighted loads of the steps before and after t (one of them at
+    // the ends of the run), see docs/numerics.md.
+    HistorySample sample(double t, const StageResult& r, const StepLoads& before,
+                         const StepLoads& after) const;
     std::size_t n_all() const { return m_n_free + (m_stage_kutta ? 1 : 0); }
 
     CaseSpec m_spec;
