@@ -1,0 +1,121 @@
+"""``python3 -m wakesweep plot KIND PATHS... -o OUT.png`` and ``python3 -m wakesweep report DIR``.
+
+Exit codes: 0 success; 1 the inputs could not be read or plotted (missing file, not a case
+file, no wake snapshot, unknown column; a one-line message on stderr); 2 a bad command line.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+EXIT_OK, EXIT_ERROR, EXIT_USAGE = 0, 1, 2
+
+KINDS = {
+    "histories": "time histories of cases (Figs. 4, 5, 7); PATHS: case files or study dirs",
+    "wake": "a wake snapshot coloured by circulation, with the plate (Figs. 6, 8, 9); one case",
+    "wagner": "sudden-start normal force against Wagner's function (Fig. 3); case files",
+    "flutter": "flutter boundary, nonlinear vs linear, against a parameter; one study dir",
+    "scatter": "a study column against another (--x, --y); one study dir",
+}
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="python3 -m wakesweep",
+                                description="Plots of wakesweep case files and studies.")
+    sub = p.add_subparsers(dest="command", required=True, metavar="{plot,report}")
+    plot = sub.add_parser("plot", help="draw one figure",
+                          description="Draw one figure. KIND: " + "; ".join(
+                              f"{k}: {v}" for k, v in KINDS.items()))
+    plot.add_argument("kind", choices=sorted(KINDS), metavar="KIND")
+    plot.add_argument("paths", nargs="+", metavar="PATHS")
+    plot.add_argument("-o", "--output", required=True, metavar="OUT.png")
+    plot.add_argument("--vars", default="Hz,alpha",
+                      help="histories: comma-separated variables (default Hz,alpha)")
+    plot.add_argument("--label-by", action="append", metavar="KEY",
+                      help="histories/wagner: legend by this dotted key (repeatable)")
+    plot.add_argument("--relative", action="store_true",
+                      help="histories: plot the change from t = 0 (Fig. 7)")
+    plot.add_argument("--loads", default="Fn,Fn_rk",
+                      help="wagner: load histories to draw (default Fn,Fn_rk)")
+    plot.add_argument("--time", type=float, default=None,
+                      help="wake: time [s] of the snapshot (nearest stored; default last)")
+    plot.add_argument("--clip", type=float, default=98.0,
+                      help="wake: colour limit as a percentile of |Γ| (default 98)")
+    plot.add_argument("--x", dest="x", default=None, help="flutter/scatter: x column")
+    plot.add_argument("--y", dest="y", default=None, help="scatter: y column")
+    plot.add_argument("--color-by", default=None, help="scatter: colour column")
+    rep = sub.add_parser("report", help="write the standard figures of a study",
+                         description="Write the standard figures of a study as PNG into "
+                                     "DIR/figures/ (or --output-dir).")
+    rep.add_argument("directory", metavar="DIR")
+    rep.add_argument("-o", "--output-dir", default=None)
+    rep.add_argument("-q", "--quiet", action="store_true")
+    return p
+
+
+def _expand_cases(paths):
+    from .study import case_files
+
+    out = []
+    for p in paths:
+        path = Path(p)
+        if path.is_dir():
+            out.extend(case_files(path))
+        else:
+            out.append(str(path))
+    return out
+
+
+def _plot(args) -> int:
+    from . import plots
+
+    if args.kind == "histories":
+        plots.plot_histories(_expand_cases(args.paths), variables=args.vars,
+                             label_by=args.label_by, relative=args.relative, out=args.output)
+    elif args.kind == "wagner":
+        plots.plot_wagner(_expand_cases(args.paths), label_by=args.label_by,
+                          loads=args.loads, out=args.output)
+    elif args.kind == "wake":
+        if len(args.paths) != 1:
+            raise _Usage("plot wake takes one case file")
+        plots.plot_wake(args.paths[0], t=args.time, clip_percentile=args.clip, out=args.output)
+    elif args.kind == "flutter":
+        if len(args.paths) != 1:
+            raise _Usage("plot flutter takes one study directory")
+        plots.plot_flutter_map(args.paths[0], x=args.x, out=args.output)
+    elif args.kind == "scatter":
+        if len(args.paths) != 1 or not args.x or not args.y:
+            raise _Usage("plot scatter takes one study directory and --x COL --y COL")
+        plots.plot_scatter(args.paths[0], args.x, args.y, color_by=args.color_by,
+                           out=args.output)
+    print(f"wrote {args.output}")
+    return EXIT_OK
+
+
+class _Usage(Exception):
+    pass
+
+
+def main(argv=None) -> int:
+    parser = _parser()
+    args = parser.parse_args(argv)  # exits with 2 on a bad command line
+    try:
+        if args.command == "plot":
+            return _plot(args)
+        from .report import write_report
+
+        written = write_report(args.directory, args.output_dir,
+                               log=(lambda *_: None) if args.quiet else print)
+        if not written:
+            print(f"wakesweep: error: no figure applies to {args.directory}", file=sys.stderr)
+            return EXIT_ERROR
+        return EXIT_OK
+    except _Usage as err:
+        parser.print_usage(sys.stderr)
+        print(f"wakesweep: error: {err}", file=sys.stderr)
+        return EXIT_USAGE
+    except (OSError, ValueError, LookupError) as err:
+        print(f"wakesweep: error: {err}", file=sys.stderr)
+        return EXIT_ERROR

@@ -1,0 +1,201 @@
+"""The standard figures of a study directory (``python3 -m wakesweep report DIR``)."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import h5py
+import numpy as np
+
+from . import plots
+from .case import case_params, load_case, wake_times
+from .study import case_files, load_flutter, load_study
+
+MAX_HISTORY_FIGURES = 8
+MAX_LINES = 6
+MAX_WAKE_FIGURES = 4
+# Keys that define a scenario of the paper (one figure each); the other varying keys become
+# the lines of that figure (Fig. 4: no pitch, lines by u∞ and α0; Fig. 5: with pitch;
+# Fig. 7: an impulse in Ḣ_x or Ḣ_z).
+SCENARIO_KEYS = ("motion.type", "motion.free", "motion.initial.Hx_dot", "motion.initial.Hz_dot",
+                 "motion.initial.alpha_dot_deg", "solver.wake")
+# Study-index columns that are bookkeeping, never a metric or a swept parameter.
+_BOOKKEEPING = {"index", "case", "id", "case_id", "hash", "case_hash", "status", "message",
+                "wall_time", "wall_time_s", "steps", "rank", "worker"}
+
+
+def _slug(text: str) -> str:
+    return re.sub(r"[^A-Za-z0-9._-]+", "_", text).strip("_")[:60] or "case"
+
+
+def is_sudden_start(params) -> bool:
+    """A prescribed motion at a constant, non-zero angle: the Wagner problem (Fig. 3)."""
+    return (params.get("motion.type") == "prescribed"
+            and not params.get("motion.pitch.amplitude_deg")
+            and not params.get("motion.plunge.amplitude")
+            and bool(params.get("motion.initial.alpha_deg")))
+
+
+def _free_dofs(params) -> str:
+    return str(params.get("motion.free") or "")
+
+
+def _scenario_name(params) -> str:
+    parts = ["pitch" if "alpha" in _free_dofs(params) else "no_pitch"]
+    for key, name in (("motion.initial.Hx_dot", "Hx_dot"), ("motion.initial.Hz_dot", "Hz_dot"),
+                      ("motion.initial.alpha_dot_deg", "alpha_dot")):
+        if params.get(key):
+            parts.append(f"{name}_{params[key]:g}")
+    if params.get("solver.wake") not in (None, "free"):
+        parts.append(f"{params['solver.wake']}_wake")
+    return "_".join(parts)
+
+
+def _subsample(items, n):
+    if len(items) <= n:
+        return list(items)
+    idx = np.unique(np.round(np.linspace(0, len(items) - 1, n)).astype(int))
+    return [items[i] for i in idx]
+
+
+_PARAM_PREFIXES = ("section.", "flow.", "motion.", "solver.", "output.")
+
+
+def _metric_columns(df, swept):
+    """Numeric per-case results of the index (not bookkeeping, not parameters), that vary."""
+    metrics = []
+    for col in df.columns:
+        name = str(col)
+        if name in _BOOKKEEPING or name in swept or name.startswith(_PARAM_PREFIXES):
+            continue
+        if df[col].dtype.kind not in "fiu":
+            continue
+        vals = np.asarray(df[col], dtype=float)
+        vals = vals[np.isfinite(vals)]
+        if len(vals) < 2 or np.max(vals) == np.min(vals):
+            continue
+        metrics.append(name)
+    return metrics
+
+
+def swept_columns(df) -> list:
+    """Index columns that are case parameters varying over the study (dotted keys)."""
+    out = []
+    for col in df.columns:
+        name = str(col)
+        if name in _BOOKKEEPING or not name.startswith(_PARAM_PREFIXES):
+            continue
+        if df[col].nunique(dropna=True) > 1:
+            out.append(name)
+    return out
+
+
+def write_report(directory, out_dir=None, log=print) -> list:
+    """Write the standard figures of a study into DIR/figures/ (or ``out_dir``); returns the
+    list of files written. What applies is drawn:
+
+    - ``wagner.png``: sudden-start cases against Wagner's function (Fig. 3);
+    - ``histories_<n>_<scenario>.png``: aeroelastic cases grouped by scenario (no pitch, with
+      pitch, impulse; Figs. 4, 5, 7), lines by the parameters that vary inside the group;
+    - ``wake_<case>.png``: the last wake snapshot of one case per scenario (Figs. 6, 8, 9);
+    - ``flutter_map.png``: the flutter boundary, nonlinear vs linear, when the study has one;
+    - ``scatter_<metric>_vs_<parameter>.png``: per-case metrics against each swept parameter.
+    """
+    directory = Path(directory)
+    out_dir = Path(out_dir) if out_dir is not None else directory / "figures"
+    out_dir.mkdir(parents=True, exist_ok=True)
+    df = load_study(directory)
+    written = []
+
+    def save(fig_fn, name, *args, **kwargs):
+        path = out_dir / name
+        try:
+            fig_fn(*args, out=path, **kwargs)
+        except (LookupError, ValueError, KeyError) as err:
+            log(f"skipped {name}: {err}")
+            return
+        written.append(path)
+        log(f"wrote {path}")
+
+    files = case_files(directory, df)
+    cases = {}
+    for path in files:
+        try:
+            cases[path] = case_params(path)
+        except (OSError, ValueError):
+            continue
+
+    def usable(path):
+        try:
+            with h5py.File(path, "r") as f:
+                status = f.attrs.get("status", b"")
+                status = status.decode() if isinstance(status, bytes) else str(status)
+                return status.rstrip("\x00") in ("completed", "diverged") and len(f["time"]) > 1
+        except (OSError, KeyError):
+            return False
+
+    good = [p for p in cases if usable(p)]
+
+    # Fig. 3: the Wagner problem.
+    sudden = [p for p in good if is_sudden_start(cases[p])]
+    if sudden:
+        save(plots.plot_wagner, "wagner.png", [load_case(p) for p in _subsample(sudden, MAX_LINES)])
+
+    # Figs. 4, 5, 7: histories by scenario.
+    groups = {}
+    for p in good:
+        if cases[p].get("motion.type") != "aeroelastic":
+            continue
+        key = tuple(str(cases[p].get(k)) for k in SCENARIO_KEYS)
+        groups.setdefault(key, []).append(p)
+    wake_cases = []
+    for n, members in enumerate(list(groups.values())[:MAX_HISTORY_FIGURES], start=1):
+        params = cases[members[0]]
+        variables = ["Hz", "alpha"] if "alpha" in _free_dofs(params) else ["Hz"]
+        impulse = any(params.get(k) for k in SCENARIO_KEYS[2:5])
+        chosen = _subsample(members, MAX_LINES)
+        save(plots.plot_histories, f"histories_{n}_{_slug(_scenario_name(params))}.png",
+             [load_case(p) for p in chosen], variables=variables, relative=impulse)
+        wake_cases.append(chosen[-1])
+
+    # Figs. 6, 8, 9: wake snapshots (one case per scenario; a sudden start when nothing else).
+    if not wake_cases and sudden:
+        wake_cases = [sudden[0]]
+    for p in wake_cases[:MAX_WAKE_FIGURES]:
+        if len(wake_times(p)):
+            save(plots.plot_wake, f"wake_{_slug(Path(p).stem)}.png", p)
+
+    # The flutter boundary.
+    flutter = load_flutter(directory)
+    if flutter is not None and len(flutter):
+        save(plots.plot_flutter_map, "flutter_map.png", flutter)
+
+    # Metrics against each swept parameter.
+    swept = swept_columns(df)
+    metrics = _metric_columns(df, swept)
+    for param in swept[:3]:
+        for metric in _pick_metrics(metrics)[:6]:
+            save(plots.plot_scatter, f"scatter_{_slug(metric)}_vs_{_slug(param)}.png", df,
+                 param, metric)
+    _write_index(out_dir, written)
+    return written
+
+
+def _pick_metrics(metrics):
+    """Metrics worth a scatter first: flutter/damping/frequency/peak/steady values."""
+    rank = ("flutter", "damping", "frequency", "freq", "peak", "steady", "final")
+
+    def score(name):
+        for i, word in enumerate(rank):
+            if word in name:
+                return i
+        return len(rank)
+
+    return sorted(metrics, key=score)
+
+
+def _write_index(out_dir: Path, written):
+    lines = ["# wakesweep report", ""]
+    lines += [f"![{p.stem}]({p.name})" for p in written]
+    (out_dir / "index.md").write_text("\n".join(lines) + "\n")
