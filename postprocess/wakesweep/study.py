@@ -38,8 +38,6 @@ def _group_frame(grp, dim: str) -> pd.DataFrame:
         d = _h5.dimension_of(obj)
         if d is not None and d != dim:
             continue
-        if d is None and name == dim:
-            continue
         values = _h5.read_column(obj)
         if length is None:
             length = len(values)

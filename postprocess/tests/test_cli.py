@@ -1,0 +1,107 @@
+"""`python3 -m wakesweep plot ...` / `report DIR`: files written and exit codes
+(0 success, 1 unreadable input, 2 bad command line; wakesweep/cli.py)."""
+
+import pytest
+from conftest import assert_png, python_module
+
+from wakesweep import cli
+
+
+def test_module_entry_point_plot_and_errors(sudden_start, tmp_path):
+    # Through the real `python3 -m wakesweep` (one interpreter start per call, so few calls).
+    out = tmp_path / "wagner.png"
+    proc = python_module("plot", "wagner", sudden_start, "-o", out)
+    assert proc.returncode == 0, proc.stderr
+    assert_png(out)
+    assert f"wrote {out}" in proc.stdout
+    proc = python_module("plot", "histories", tmp_path / "missing.h5", "-o", tmp_path / "x.png")
+    assert proc.returncode == 1
+    assert "wakesweep: error: no such case file" in proc.stderr
+    assert "Traceback" not in proc.stderr
+    proc = python_module("plot", "nonsense", sudden_start, "-o", tmp_path / "x.png")
+    assert proc.returncode == 2 and "invalid choice" in proc.stderr
+    assert not (tmp_path / "x.png").exists()
+
+
+def test_module_entry_point_report(aeroelastic_cases, tmp_path):
+    root, _ = aeroelastic_cases
+    proc = python_module("report", root, "-o", tmp_path / "figs")
+    assert proc.returncode == 0, proc.stderr
+    assert (tmp_path / "figs" / "index.md").exists()
+
+
+@pytest.mark.parametrize("kind,extra", [
+    ("histories", ["--vars", "Hz", "--relative"]),
+    ("wake", ["--time", "0.05"]),
+    ("wagner", ["--loads", "Fn_rk"]),
+])
+def test_plot_kinds_on_a_case(kind, extra, sudden_start, tmp_path, capsys):
+    out = tmp_path / f"{kind}.png"
+    assert cli.main(["plot", kind, str(sudden_start), "-o", str(out), *extra]) == 0
+    assert_png(out)
+
+
+def test_plot_histories_of_a_study_directory(aeroelastic_cases, tmp_path):
+    root, paths = aeroelastic_cases
+    out = tmp_path / "all.png"
+    assert cli.main(["plot", "histories", str(root), "-o", str(out), "--label-by",
+                     "flow.u_inf", "--label-by", "motion.free"]) == 0
+    assert_png(out)
+
+
+def test_plot_errors(sudden_start, aeroelastic_cases, tmp_path, capsys):
+    root, _ = aeroelastic_cases
+    out = str(tmp_path / "e.png")
+    # no flutter group in a directory of plain case files -> 1
+    assert cli.main(["plot", "flutter", str(root), "-o", out]) == 1
+    assert "no flutter" in capsys.readouterr().err
+    # an unknown column -> 1
+    assert cli.main(["plot", "scatter", str(root), "--x", "flow.u_inf", "--y", "nope",
+                     "-o", out]) == 1
+    # missing --y, or two files for one wake -> 2
+    assert cli.main(["plot", "scatter", str(root), "--x", "flow.u_inf", "-o", out]) == 2
+    assert cli.main(["plot", "wake", str(sudden_start), str(sudden_start), "-o", out]) == 2
+    # argparse: missing -o -> SystemExit(2)
+    with pytest.raises(SystemExit) as exc:
+        cli.main(["plot", "wake", str(sudden_start)])
+    assert exc.value.code == 2
+    # not an HDF5 file -> 1
+    junk = tmp_path / "junk.h5"
+    junk.write_text("x")
+    assert cli.main(["plot", "wake", str(junk), "-o", out]) == 1
+    assert not (tmp_path / "e.png").exists()
+
+
+def test_scatter_of_a_case_directory(aeroelastic_cases, tmp_path):
+    root, _ = aeroelastic_cases
+    out = tmp_path / "s.png"
+    assert cli.main(["plot", "scatter", str(root), "--x", "flow.u_inf", "--y", "steps",
+                     "-o", str(out)]) == 0
+    assert_png(out)
+
+
+def test_report_writes_the_standard_figures(aeroelastic_cases, sudden_start, tmp_path, capsys):
+    root, _ = aeroelastic_cases
+    # add a sudden start so the Wagner figure applies
+    study = tmp_path / "study"
+    (study / "cases").mkdir(parents=True)
+    for p in list((root / "cases").glob("*.h5")) + [sudden_start]:
+        (study / "cases" / p.name).write_bytes(p.read_bytes())
+    assert cli.main(["report", str(study)]) == 0
+    figs = sorted(p.name for p in (study / "figures").glob("*.png"))
+    # Fig. 3; Fig. 4 (no pitch), Fig. 5 (pitch), Fig. 7 (impulse); one wake per scenario
+    assert "wagner.png" in figs
+    assert "histories_1_no_pitch.png" in figs
+    assert "histories_2_pitch.png" in figs
+    assert "histories_3_pitch_Hz_dot_2.png" in figs
+    assert sum(f.startswith("wake_") for f in figs) == 3
+    for f in figs:
+        assert_png(study / "figures" / f)
+    index = (study / "figures" / "index.md").read_text()
+    assert all(f in index for f in figs)
+
+
+def test_report_on_nothing(tmp_path, capsys):
+    (tmp_path / "empty").mkdir()
+    assert cli.main(["report", str(tmp_path / "empty")]) == 1
+    assert cli.main(["report", str(tmp_path / "missing")]) == 1

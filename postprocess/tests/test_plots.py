@@ -1,0 +1,148 @@
+"""Every plot function writes a real PNG with the expected artists (lines, points, labels)."""
+
+import numpy as np
+import pandas as pd
+import pytest
+from conftest import assert_png
+from matplotlib.collections import PathCollection
+from matplotlib.container import ErrorbarContainer
+
+import wakesweep as ws
+
+
+def test_histories_of_several_cases(aeroelastic_cases, tmp_path):
+    _, paths = aeroelastic_cases
+    pitch = paths[2:4]  # with pitch at 10 and 15 m/s (paper Fig. 5)
+    out = tmp_path / "hist.png"
+    fig = ws.plot_histories(pitch, out=out)
+    assert_png(out)
+    ax_hz, ax_alpha = fig.axes
+    assert len(ax_hz.lines) == 2 and len(ax_alpha.lines) == 2
+    # legend by the varying parameter, with its unit; axes with units
+    legend = [t.get_text() for t in ax_hz.get_legend().get_texts()]
+    assert legend == ["u∞ = 10 m/s", "u∞ = 15 m/s"]
+    assert ax_hz.get_ylabel() == "H_z [m]"
+    assert ax_alpha.get_ylabel() == "α [deg]"
+    assert ax_alpha.get_xlabel() == "t [s]"
+    assert "α0 = 5°" in fig._suptitle.get_text()
+    # alpha is drawn in degrees, starting at alpha0 = 5 deg
+    case = ws.load_case(pitch[0], backend="numpy")
+    np.testing.assert_allclose(ax_alpha.lines[0].get_ydata(), np.degrees(case["alpha"]))
+    assert ax_alpha.lines[0].get_ydata()[0] == pytest.approx(5.0)
+
+
+def test_histories_relative_and_single_case(aeroelastic_cases, tmp_path):
+    _, paths = aeroelastic_cases
+    fig = ws.plot_histories(paths[4], variables="Hz", relative=True, out=tmp_path / "h.png")
+    assert_png(tmp_path / "h.png")
+    (ax,) = fig.axes
+    assert len(ax.lines) == 1
+    assert ax.lines[0].get_ydata()[0] == 0.0
+    assert ax.get_ylabel() == "H_z − H_z(0) [m]"
+    assert ax.get_legend() is None  # one case: the title says what it is
+    assert "Ḣ_z0 = 2 m/s" in fig._suptitle.get_text()
+    with pytest.raises(KeyError):
+        ws.plot_histories(paths[4], variables=["nonexistent"])
+    with pytest.raises(ValueError):
+        ws.plot_histories([])
+
+
+def test_histories_label_by_and_mixed_inputs(aeroelastic_cases):
+    _, paths = aeroelastic_cases
+    cases = [ws.load_case(paths[0]), paths[2]]  # a loaded case and a path
+    fig = ws.plot_histories(cases, variables=["Hz"], label_by="flow.u_inf")
+    legend = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    # both at 10 m/s: the labels alone are ambiguous, so the file names are added
+    assert legend == ["u∞ = 10 m/s (c0000)", "u∞ = 10 m/s (c0002)"]
+    fig = ws.plot_histories(paths[:3], variables=["Hz"])
+    legend = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    assert legend[0] == "u∞ = 10 m/s, free = [x, z]"
+
+
+def test_wake_snapshot_plot(sudden_start, tmp_path):
+    out = tmp_path / "wake.png"
+    snap = ws.wake_snapshot(sudden_start, 0.06)
+    fig = ws.plot_wake(sudden_start, t=0.06, out=out)
+    assert_png(out)
+    ax = fig.axes[0]
+    points = [c for c in ax.collections if isinstance(c, PathCollection)]
+    assert len(points) == 1 and len(points[0].get_offsets()) == len(snap) == 31
+    np.testing.assert_array_equal(points[0].get_array(), snap.gamma)
+    # diverging colormap centred at 0
+    norm = points[0].norm
+    assert norm.vmin == -norm.vmax and norm.vmax > 0
+    assert points[0].get_cmap().name == "RdBu_r"
+    # the plate: a segment of one chord through the midchord
+    plate = ax.lines[0]
+    xs, zs = plate.get_xdata(), plate.get_ydata()
+    assert np.hypot(xs[1] - xs[0], zs[1] - zs[0]) == pytest.approx(1.0)
+    assert (np.mean(xs), np.mean(zs)) == pytest.approx((0.0, 0.0), abs=1e-12)
+    assert ax.get_xlabel() == "x [m]" and ax.get_ylabel() == "z [m]"
+    assert "t = 0.06 s" in ax.get_title()
+    assert len(fig.axes) == 2  # the colour bar
+    assert "[m²/s]" in fig.axes[1].get_ylabel()
+
+
+def test_wagner_plot(sudden_start, tmp_path):
+    out = tmp_path / "wagner.png"
+    fig = ws.plot_wagner(sudden_start, out=out)
+    assert_png(out)
+    ax = fig.axes[0]
+    # step-end Fn and RK-mean Fn of the case, the exact function and Jones' approximation
+    assert len(ax.lines) == 4
+    legend = " | ".join(t.get_text() for t in ax.get_legend().get_texts())
+    assert "exact" in legend and "Jones" in legend
+    assert ax.get_xlabel().startswith("s = 2Ut/l")
+    assert ax.get_ylabel() == "F_n / (ρ π l U² α)"
+    exact = ax.lines[2]
+    assert exact.get_ydata()[0] == pytest.approx(0.5)
+    fig = ws.plot_wagner([sudden_start, sudden_start], loads="Fn", jones=False)
+    assert len(fig.axes[0].lines) == 3
+
+
+def _flutter_frame():
+    mu = np.array([0.05, 0.1, 0.03])
+    lin = np.array([28.0, 24.0, 31.0])
+    return pd.DataFrame({"point": [0, 1, 2], "section.mu": mu,
+                         "flutter_speed": lin * 1.01, "flutter_speed_uncertainty": [0.1] * 3,
+                         "flutter_frequency_hz": [3.5, 3.6, 3.4],
+                         "linear_flutter_speed": lin, "linear_flutter_frequency_hz": [3.4] * 3,
+                         "ratio": [1.01] * 3})
+
+
+def test_flutter_map(tmp_path):
+    out = tmp_path / "flutter.png"
+    fig = ws.plot_flutter_map(_flutter_frame(), out=out)
+    assert_png(out)
+    ax_speed, ax_freq = fig.axes
+    bars = [c for c in ax_speed.containers if isinstance(c, ErrorbarContainer)]
+    assert len(bars) == 1
+    assert ax_freq.get_xlabel() == "μ"
+    assert ax_speed.get_ylabel() == "flutter speed u_F [m/s]"
+    assert ax_freq.get_ylabel() == "flutter frequency f_F [Hz]"
+    legend = [t.get_text() for t in ax_speed.get_legend().get_texts()]
+    assert len(legend) == 2 and "linear" in legend[1]
+    # sorted by the parameter
+    lin_line = [ln for ln in ax_speed.lines if ln.get_label().startswith("linear")][0]
+    np.testing.assert_array_equal(lin_line.get_xdata(), [0.03, 0.05, 0.1])
+    np.testing.assert_array_equal(lin_line.get_ydata(), [31.0, 28.0, 24.0])
+    with pytest.raises(LookupError):
+        ws.plot_flutter_map(pd.DataFrame())
+
+
+def test_scatter(tmp_path):
+    df = pd.DataFrame({"flow.u_inf": [10.0, 15.0, 20.0, 25.0],
+                       "peak_Hz": [0.02, 0.03, 0.05, np.nan],
+                       "section.mu": [0.05, 0.05, 0.1, 0.1],
+                       "status": ["completed", "completed", "diverged", "failed"]})
+    out = tmp_path / "scatter.png"
+    fig = ws.plot_scatter(df, "flow.u_inf", "peak_Hz", out=out)
+    assert_png(out)
+    ax = fig.axes[0]
+    pts = [c for c in ax.collections if isinstance(c, PathCollection)]
+    assert [len(p.get_offsets()) for p in pts] == [2, 1]  # completed, diverged; failed left out
+    assert ax.get_xlabel() == "u∞ [m/s]" and ax.get_ylabel() == "peak_Hz"
+    fig = ws.plot_scatter(df, "flow.u_inf", "peak_Hz", color_by="section.mu")
+    assert len(fig.axes) == 2  # with a colour bar
+    with pytest.raises(KeyError):
+        ws.plot_scatter(df, "flow.u_inf", "nope")

@@ -1,0 +1,148 @@
+"""load_study / load_flutter: on index files written here (h5py and, when present, xarray's
+netCDF-4 writer), on the CSV fallback, on a directory of case files, and on a real study that
+`wakesweep run` writes (skipped until the study engine is built)."""
+
+import re
+import subprocess
+
+import h5py
+import numpy as np
+import pandas as pd
+import pytest
+from conftest import require_cli
+
+import wakesweep as ws
+
+NC_DIM = b"This is a netCDF dimension but not a netCDF variable.         3"
+
+
+def _write_index(path, with_flutter=True):
+    """A study index in the netCDF-4 layout by hand: dimension `case` without a variable,
+    columns attached to it, text as variable-length strings; group `flutter` on `point`."""
+    with h5py.File(path, "w", track_order=True) as f:
+        dim = f.create_dataset("case", shape=(3,), dtype="f4")
+        dim.make_scale(NC_DIM)
+        cols = {"index": np.arange(3), "id": np.array(["c0", "c1", "c2"], dtype=object),
+                "status": np.array(["completed", "diverged", "failed"], dtype=object),
+                "flow.u_inf": np.array([10.0, 20.0, 30.0]),
+                "peak_Hz": np.array([0.01, 0.02, np.nan])}
+        for name, values in cols.items():
+            dtype = h5py.string_dtype() if values.dtype == object else values.dtype
+            d = f.create_dataset(name, data=values, dtype=dtype)
+            d.dims[0].attach_scale(dim)
+        f.attrs["study_name"] = np.bytes_("unit")
+        if with_flutter:
+            g = f.create_group("flutter", track_order=True)
+            pdim = g.create_dataset("point", shape=(2,), dtype="f4")
+            pdim.make_scale(b"This is a netCDF dimension but not a netCDF variable.         2")
+            for name, values in {"section.mu": [0.05, 0.1], "flutter_speed": [25.0, 22.0],
+                                 "linear_flutter_speed": [24.8, 21.9]}.items():
+                d = g.create_dataset(name, data=np.array(values))
+                d.dims[0].attach_scale(pdim)
+
+
+def test_load_study_from_index(tmp_path):
+    _write_index(tmp_path / "study.h5")
+    df = ws.load_study(tmp_path)
+    assert list(df.columns) == ["index", "id", "status", "flow.u_inf", "peak_Hz"]  # order kept
+    assert list(df["id"]) == ["c0", "c1", "c2"]
+    assert list(df["status"]) == ["completed", "diverged", "failed"]
+    assert df["flow.u_inf"].tolist() == [10.0, 20.0, 30.0]
+    assert np.isnan(df["peak_Hz"].iloc[2])
+    assert df.attrs["study_name"] == "unit"
+    assert df.attrs["source"].endswith("study.h5")
+    # the index file itself works too
+    assert ws.load_study(tmp_path / "study.h5").equals(df)
+    fl = ws.load_flutter(tmp_path)
+    assert list(fl.columns) == ["section.mu", "flutter_speed", "linear_flutter_speed"]
+    assert fl["flutter_speed"].tolist() == [25.0, 22.0]
+
+
+def test_no_flutter_group(tmp_path):
+    _write_index(tmp_path / "study.h5", with_flutter=False)
+    assert ws.load_flutter(tmp_path) is None
+    assert ws.load_flutter(tmp_path / "nowhere") is None
+
+
+def test_csv_fallback(tmp_path):
+    pd.DataFrame({"index": [0, 1], "id": ["a", "b"], "status": ["completed"] * 2,
+                  "flow.u_inf": [5.0, 6.0]}).to_csv(tmp_path / "summary.csv", index=False)
+    df = ws.load_study(tmp_path)
+    assert df["flow.u_inf"].tolist() == [5.0, 6.0]
+    assert df.attrs["source"].endswith("summary.csv")
+    with pytest.raises(FileNotFoundError):
+        ws.load_study(tmp_path / "missing")
+    (tmp_path / "empty").mkdir()
+    with pytest.raises(ws.StudyError):
+        ws.load_study(tmp_path / "empty")
+
+
+def test_netcdf4_written_by_xarray(tmp_path):
+    xr = pytest.importorskip("xarray", reason="xarray not installed (optional check)")
+    pytest.importorskip("netCDF4", reason="netCDF4 not installed (optional check)")
+    path = tmp_path / "study.h5"
+    table = xr.Dataset({"id": ("case", ["c0", "c1"]), "status": ("case", ["completed"] * 2),
+                        "flow.u_inf": ("case", [10.0, 12.5]), "max_Hz": ("case", [0.1, 0.2])})
+    table.to_netcdf(path, engine="netcdf4")
+    xr.Dataset({"flutter_speed": ("point", [21.0]), "linear_flutter_speed": ("point", [20.9]),
+                "ratio": ("point", [21.0 / 20.9])}).to_netcdf(path, mode="a", group="flutter",
+                                                            engine="netcdf4")
+    df = ws.load_study(tmp_path)
+    assert set(df.columns) == {"id", "status", "flow.u_inf", "max_Hz"}
+    assert df["id"].tolist() == ["c0", "c1"] and df["max_Hz"].tolist() == [0.1, 0.2]
+    fl = ws.load_flutter(tmp_path)
+    assert fl["ratio"].iloc[0] == pytest.approx(21.0 / 20.9)
+
+
+def test_index_rebuilt_from_case_files(aeroelastic_cases):
+    root, paths = aeroelastic_cases
+    df = ws.load_study(root)
+    assert df.attrs["source"] == "cases"
+    assert df["id"].tolist() == [p.stem for p in paths]
+    assert (df["status"] == "completed").all()
+    assert df["flow.u_inf"].tolist() == [10.0, 15.0, 10.0, 15.0, 10.0]
+    assert ws.case_files(root, df) == [str(p) for p in paths]
+
+
+def _has_run_command(cli) -> bool:
+    """True when the tool lists a `run` subcommand in its help."""
+    proc = subprocess.run([str(cli), "--help"], capture_output=True, text=True, timeout=30)
+    return re.search(r"^\s+run\s", proc.stdout, re.MULTILINE) is not None
+
+
+STUDY = """\
+study: {name: pytest_study, seed: 1}
+base:
+  flow: {u_inf: 10.0}
+  solver: {dt: 2.0e-3, t_end: 0.2}
+  motion:
+    type: aeroelastic
+    initial: {alpha_deg: 5.0}
+  output: {history_every: 1, wake_every: 50}
+sweep:
+  grid:
+    flow.u_inf: [10.0, 15.0]
+"""
+
+
+def test_real_study_directory(tmp_path):
+    cli = require_cli()
+    if not _has_run_command(cli):
+        pytest.skip("study engine not built yet")
+    (tmp_path / "study.yaml").write_text(STUDY)
+    out = tmp_path / "out"
+    proc = subprocess.run([str(cli), "run", str(tmp_path / "study.yaml"), "-o", str(out),
+                           "-j", "2"], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    df = ws.load_study(out)
+    assert len(df) == 2
+    assert df.attrs["source"].endswith("study.h5")
+    assert (df["status"] == "completed").all()
+    files = ws.case_files(out, df)
+    assert len(files) == 2
+    speeds = sorted(ws.read_params(p)["flow.u_inf"] for p in files)
+    assert speeds == [10.0, 15.0]
+    u_col = [c for c in df.columns if "u_inf" in str(c)]
+    assert u_col and sorted(df[u_col[0]].tolist()) == [10.0, 15.0]
+    csv = pd.read_csv(out / "summary.csv")
+    assert len(csv) == 2
