@@ -7,27 +7,30 @@ from conftest import assert_png, python_module
 from wakesweep import cli
 
 
-def test_module_entry_point_plot_and_errors(sudden_start, tmp_path):
-    # Through the real `python3 -m wakesweep` (one interpreter start per call, so few calls).
+def test_module_entry_point(sudden_start, aeroelastic_cases, tmp_path):
+    # Through the real `python3 -m wakesweep` (each call starts an interpreter and imports
+    # matplotlib, so only three calls; the other cases run cli.main in-process below).
     out = tmp_path / "wagner.png"
     proc = python_module("plot", "wagner", sudden_start, "-o", out)
     assert proc.returncode == 0, proc.stderr
     assert_png(out)
     assert f"wrote {out}" in proc.stdout
-    proc = python_module("plot", "histories", tmp_path / "missing.h5", "-o", tmp_path / "x.png")
-    assert proc.returncode == 1
-    assert "wakesweep: error: no such case file" in proc.stderr
-    assert "Traceback" not in proc.stderr
     proc = python_module("plot", "nonsense", sudden_start, "-o", tmp_path / "x.png")
     assert proc.returncode == 2 and "invalid choice" in proc.stderr
     assert not (tmp_path / "x.png").exists()
-
-
-def test_module_entry_point_report(aeroelastic_cases, tmp_path):
     root, _ = aeroelastic_cases
-    proc = python_module("report", root, "-o", tmp_path / "figs")
+    proc = python_module("report", root, "-o", tmp_path / "figs", "-q")
     assert proc.returncode == 0, proc.stderr
+    assert proc.stdout == ""  # -q
     assert (tmp_path / "figs" / "index.md").exists()
+
+
+def test_missing_file_exit_code(tmp_path, capsys):
+    assert cli.main(["plot", "histories", str(tmp_path / "missing.h5"), "-o",
+                     str(tmp_path / "x.png")]) == 1
+    err = capsys.readouterr().err
+    assert "wakesweep: error: no such case file" in err and "Traceback" not in err
+    assert not (tmp_path / "x.png").exists()
 
 
 @pytest.mark.parametrize("kind,extra", [

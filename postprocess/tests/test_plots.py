@@ -80,7 +80,8 @@ def test_wake_snapshot_plot(sudden_start, tmp_path):
     assert ax.get_xlabel() == "x [m]" and ax.get_ylabel() == "z [m]"
     assert "t = 0.06 s" in ax.get_title()
     assert len(fig.axes) == 2  # the colour bar
-    assert "[m²/s]" in fig.axes[1].get_ylabel()
+    cbar_ax = fig.axes[1]
+    assert "[m²/s]" in cbar_ax.get_xlabel() + cbar_ax.get_ylabel()
 
 
 def test_wagner_plot(sudden_start, tmp_path):

@@ -8,23 +8,36 @@
 >>> ws.plot_histories(ws.case_files("out")[:3], out="histories.png")
 
 Command line: ``python3 -m wakesweep plot KIND PATHS... -o OUT.png`` and
-``python3 -m wakesweep report DIR``.
+``python3 -m wakesweep report DIR``. The submodules are imported on first use (matplotlib,
+pandas and xarray are slow to import), so ``import wakesweep`` itself is cheap.
 """
 
-from .case import (CaseData, CaseFileError, Params, WakeSnapshot, case_params, load_case,
-                   read_params, wake_snapshot, wake_times)
-from .plots import (plot_flutter_map, plot_histories, plot_scatter, plot_wagner, plot_wake,
-                    wagner_response)
-from .report import write_report
-from .study import StudyError, case_files, load_flutter, load_study
-from .theory import theodorsen, wagner_exact, wagner_jones
+import importlib
 
 __version__ = "0.1.0"
 
-__all__ = [
-    "CaseData", "CaseFileError", "Params", "StudyError", "WakeSnapshot", "case_files",
-    "case_params", "load_case", "load_flutter", "load_study", "plot_flutter_map",
-    "plot_histories", "plot_scatter", "plot_wagner", "plot_wake", "read_params", "theodorsen",
-    "wagner_exact", "wagner_jones", "wagner_response", "wake_snapshot", "wake_times",
-    "write_report",
-]
+_EXPORTS = {
+    "case": ["CaseData", "CaseFileError", "Params", "WakeSnapshot", "case_params", "load_case",
+             "read_params", "wake_snapshot", "wake_times"],
+    "plots": ["plot_flutter_map", "plot_histories", "plot_scatter", "plot_wagner", "plot_wake",
+              "wagner_response"],
+    "report": ["write_report"],
+    "study": ["StudyError", "case_files", "load_flutter", "load_study"],
+    "theory": ["theodorsen", "wagner_exact", "wagner_jones"],
+}
+_WHERE = {name: mod for mod, names in _EXPORTS.items() for name in names}
+__all__ = sorted(_WHERE)
+
+
+def __getattr__(name):
+    if name in _WHERE:
+        value = getattr(importlib.import_module(f".{_WHERE[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    if name in _EXPORTS or name in ("cli", "labels"):  # a submodule: wakesweep.case, ...
+        return importlib.import_module(f".{name}", __name__)
+    raise AttributeError(f"module 'wakesweep' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__))

@@ -24,10 +24,21 @@ import numpy as np
 
 from . import _h5
 
-try:  # xarray is optional
-    import xarray as _xr
-except ImportError:  # pragma: no cover - exercised by WAKESWEEP_NO_XARRAY in the tests
-    _xr = None
+_XR_STATE = {}
+
+
+def _xarray():
+    """The xarray module (imported on first use, it is slow to import) or None; registers the
+    ``Dataset.params`` accessor the first time."""
+    if "module" not in _XR_STATE:
+        try:
+            import xarray
+        except ImportError:
+            xarray = None
+        if xarray is not None:
+            _register_accessor(xarray)
+        _XR_STATE["module"] = xarray
+    return _XR_STATE["module"]
 
 
 class CaseFileError(ValueError):
@@ -38,12 +49,14 @@ def _xarray_enabled(backend: str) -> bool:
     if backend == "numpy":
         return False
     if backend == "xarray":
-        if _xr is None:
+        if _xarray() is None:
             raise ImportError("backend='xarray' requested but xarray is not importable")
         return True
     if backend != "auto":
         raise ValueError(f"backend must be 'auto', 'xarray' or 'numpy', not {backend!r}")
-    return _xr is not None and os.environ.get("WAKESWEEP_NO_XARRAY", "") in ("", "0")
+    if os.environ.get("WAKESWEEP_NO_XARRAY", "") not in ("", "0"):
+        return False
+    return _xarray() is not None
 
 
 class Params(Mapping):
@@ -153,7 +166,7 @@ def load_case(path, backend: str = "auto"):
     if not _xarray_enabled(backend):
         return CaseData(data, attrs, params, var_attrs, str(path))
     time = data.pop("time")
-    ds = _xr.Dataset(
+    ds = _xarray().Dataset(
         {name: ("time", values, var_attrs.get(name, {})) for name, values in data.items()},
         coords={"time": ("time", time, var_attrs.get("time", {}))},
         attrs=attrs,
@@ -163,11 +176,13 @@ def load_case(path, backend: str = "auto"):
     return ds
 
 
-if _xr is not None:
+def _register_accessor(xarray):
     import warnings
 
     class _ParamsAccessor(Params):
-        """``ds.params``: the parameters of the case a Dataset was loaded from."""
+        """``ds.params``: the parameters of the case a Dataset was loaded from (kept in
+        ``ds.encoding``, which xarray drops on most operations; then re-read from
+        ``encoding["source"]`` when that is still there, else empty)."""
 
         def __init__(self, ds):
             params = ds.encoding.get("wakesweep_parameters")
@@ -177,8 +192,8 @@ if _xr is not None:
             super().__init__(dict(params))
 
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore")  # re-import in the same process re-registers
-        _xr.register_dataset_accessor("params")(_ParamsAccessor)
+        warnings.simplefilter("ignore")  # a second registration only warns
+        xarray.register_dataset_accessor("params")(_ParamsAccessor)
 
 
 def case_path(case_or_path) -> str:

@@ -27,7 +27,7 @@ def _finish(fig: Figure, out):
     if out is not None:
         out = Path(out)
         out.parent.mkdir(parents=True, exist_ok=True)
-        fig.savefig(out, dpi=DPI)
+        fig.savefig(out, dpi=DPI, bbox_inches="tight", pad_inches=0.1)
     return fig
 
 
@@ -71,10 +71,25 @@ def _legend_labels(cases, label_by):
         out = [_case_name(c) for c in cases]
     if len(set(out)) < len(out):  # still ambiguous: add the file name
         out = [f"{lab} ({_case_name(c)})" for lab, c in zip(out, cases)]
-    title = ", ".join(labels.param_text(k, params[0][k]) for k in _HEADLINE_KEYS
-                      if k in params[0] and k not in keys and params[0][k] not in (0.0, None)
-                      and not (k == "motion.free" and params[0].get("motion.type") != "aeroelastic"))
-    return out, title
+    return out, headline(params[0], exclude=keys)
+
+
+def headline(params, exclude=()) -> str:
+    """'u∞ = 10 m/s, α0 = 5°, free: x, z (no pitch)': the paper's headline parameters of a
+    case, those in ``exclude`` left out."""
+    parts = []
+    for k in _HEADLINE_KEYS:
+        v = params.get(k)
+        if k in exclude or v in (0.0, None):
+            continue
+        if k == "motion.free":
+            if params.get("motion.type") != "aeroelastic":
+                continue
+            dofs = str(v).strip("[]").replace(" ", "").split(",")
+            parts.append("free: " + ", ".join(dofs) + ("" if "alpha" in dofs else " (no pitch)"))
+        else:
+            parts.append(labels.param_text(k, v))
+    return ", ".join(parts)
 
 
 def plot_histories(cases, variables=("Hz", "alpha"), label_by=None, relative=False,
@@ -107,7 +122,7 @@ def plot_histories(cases, variables=("Hz", "alpha"), label_by=None, relative=Fal
         ax.grid(True, alpha=0.3)
     axes[-1].set_xlabel("t [s]")
     if len(cases) > 1 or names[0] != _case_name(cases[0]):
-        axes[0].legend(fontsize="small", loc="best")
+        axes[0].legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.01, 1.0))
     fig.suptitle(title if title is not None else auto_title, fontsize="medium")
     return _finish(fig, out)
 
@@ -124,8 +139,17 @@ def plot_wake(snapshot, t=None, clip_percentile=98.0, ax=None, title=None, out=N
     """
     if not isinstance(snapshot, WakeSnapshot):
         snapshot = wake_snapshot(snapshot, t)
+    (xl, zl), (xt, zt) = snapshot.plate()
+    xs = np.concatenate([snapshot.x, [xl, xt]])
+    zs = np.concatenate([snapshot.z, [zl, zt]])
+    pad = 0.05 * max(float(np.ptp(xs)), float(np.ptp(zs)), snapshot.chord)
+    xlim = (float(xs.min()) - pad, float(xs.max()) + pad)
+    zlim = (float(zs.min()) - pad, float(zs.max()) + pad)
     if ax is None:
-        fig = Figure(figsize=(8.0, 4.0), layout="constrained")
+        width = 9.0
+        ratio = (zlim[1] - zlim[0]) / (xlim[1] - xlim[0])
+        fig = Figure(figsize=(width, float(np.clip(0.75 * width * ratio + 2.4, 3.0, 8.0))),
+                     layout="constrained")
         ax = fig.add_subplot()
     else:
         fig = ax.figure
@@ -136,18 +160,28 @@ def plot_wake(snapshot, t=None, clip_percentile=98.0, ax=None, title=None, out=N
     norm = Normalize(vmin=-vmax, vmax=vmax)
     sc = ax.scatter(snapshot.x, snapshot.z, c=gamma, cmap="RdBu_r", norm=norm, s=9,
                     edgecolors="none")
-    cbar = fig.colorbar(sc, ax=ax, extend="both" if np.max(np.abs(gamma), initial=0) > vmax
-                        else "neither", shrink=0.9)
+    clipped = np.max(np.abs(gamma), initial=0.0) > vmax
+    wide = (xlim[1] - xlim[0]) > 2.5 * (zlim[1] - zlim[0])
+    cbar = fig.colorbar(sc, ax=ax, extend="both" if clipped else "neither",
+                        orientation="horizontal" if wide else "vertical",
+                        shrink=0.5 if wide else 0.9, aspect=40 if wide else 20)
     cbar.set_label("vortex circulation Γ [m²/s] (counter-clockwise +)")
-    (xl, zl), (xt, zt) = snapshot.plate()
     ax.plot([xl, xt], [zl, zt], color="black", lw=2.5, solid_capstyle="butt", label="plate")
     ax.plot([snapshot.Hx], [snapshot.Hz], "o", color="black", ms=3)
-    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlim(*xlim)
+    ax.set_ylim(*zlim)
+    ax.set_aspect("equal", adjustable="box")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("z [m]")
     ax.grid(True, alpha=0.3)
     if title is None:
-        title = (f"wake at t = {snapshot.time:.3g} s: {len(gamma)} vortices, "
+        head = ""
+        if snapshot.path:
+            try:
+                head = headline(case_params(snapshot.path)) + "\n"
+            except (OSError, ValueError):
+                head = ""
+        title = (f"{head}wake at t = {snapshot.time:.3g} s: {len(gamma)} vortices, "
                  f"α = {np.degrees(snapshot.alpha):.2f}°")
     ax.set_title(title, fontsize="medium")
     return _finish(fig, out)
