@@ -123,3 +123,31 @@ def assert_png(path: Path):
     img = mpimg.imread(path)
     assert img.shape[0] > 200 and img.shape[1] > 200
     assert float(np.std(img[..., :3])) > 0.01, f"{path} is blank"
+
+
+def write_index(path, columns, units=None, flutter=None, flutter_units=None):
+    """A study index in the netCDF-4 layout, by hand (h5py): dimension `case` without a
+    variable, every column attached to it (text as variable-length strings, `units`
+    attributes), and optionally group `flutter` on dimension `point`."""
+    import h5py
+    import numpy as np
+
+    def table(grp, dim_name, cols, col_units):
+        n = len(next(iter(cols.values())))
+        dim = grp.create_dataset(dim_name, shape=(n,), dtype="f4")
+        dim.make_scale(f"This is a netCDF dimension but not a netCDF variable. {n:10d}")
+        for name, values in cols.items():
+            values = np.asarray(values)
+            if values.dtype.kind in "OUS":
+                d = grp.create_dataset(name, data=values.astype(object),
+                                       dtype=h5py.string_dtype())
+            else:
+                d = grp.create_dataset(name, data=values)
+            d.dims[0].attach_scale(dim)
+            if col_units and name in col_units:
+                d.attrs["units"] = np.bytes_(col_units[name])
+
+    with h5py.File(path, "w", track_order=True) as f:
+        table(f, "case", columns, units)
+        if flutter is not None:
+            table(f.create_group("flutter", track_order=True), "point", flutter, flutter_units)

@@ -108,3 +108,29 @@ def test_report_on_nothing(tmp_path, capsys):
     (tmp_path / "empty").mkdir()
     assert cli.main(["report", str(tmp_path / "empty")]) == 1
     assert cli.main(["report", str(tmp_path / "missing")]) == 1
+
+
+def test_report_with_an_index_and_a_flutter_boundary(aeroelastic_cases, tmp_path):
+    from conftest import write_index
+
+    root, paths = aeroelastic_cases
+    study = tmp_path / "study"
+    (study / "cases").mkdir(parents=True)
+    for p in paths[2:4]:
+        (study / "cases" / p.name).write_bytes(p.read_bytes())
+    write_index(study / "study.h5",
+                {"index": [0, 1], "id": ["c0002", "c0003"], "status": ["completed"] * 2,
+                 "flow.u_inf": [10.0, 15.0], "Hz_steady": [0.0167, 0.045],
+                 "alpha_steady": [0.104, 0.134], "alpha_damping_ratio": [0.03, 0.02]},
+                units={"flow.u_inf": "m/s", "Hz_steady": "m", "alpha_steady": "rad",
+                       "alpha_damping_ratio": "1"},
+                flutter={"section.mu": [0.05, 0.1], "flutter_speed": [25.0, 22.0],
+                         "flutter_speed_uncertainty": [0.2, 0.2],
+                         "flutter_frequency_hz": [3.9, 3.7], "linear_flutter_speed": [24.8, 21.9],
+                         "linear_flutter_frequency_hz": [3.85, 3.72], "ratio": [1.008, 1.005]})
+    assert cli.main(["report", str(study), "-q"]) == 0
+    figs = sorted(p.name for p in (study / "figures").glob("*.png"))
+    assert figs == ["flutter_map.png", "histories_1_pitch.png", "scatter_flow.u_inf.png",
+                    "wake_c0003.png"]
+    for f in figs:
+        assert_png(study / "figures" / f)

@@ -318,7 +318,7 @@ def plot_flutter_map(flutter, x=None, out=None) -> Figure:
         lin = f"linear_{base}"
         if lin in df.columns:
             ax.plot(xs, np.asarray(df[lin], dtype=float)[order], "s--", ms=4, color="black",
-                    label="linear theory (p-k, Theodorsen)")
+                    label="linear theory (Theodorsen aerodynamics)")
         ax.set_ylabel(ylabel)
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize="small")
@@ -327,33 +327,59 @@ def plot_flutter_map(flutter, x=None, out=None) -> Figure:
     return _finish(fig, out)
 
 
+def _study_column(df, col, units=None):
+    """(values, axis label) of a study column; angles stored in rad are shown in degrees."""
+    units = units if units is not None else df.attrs.get("units", {})
+    values = np.asarray(df[col], dtype=float)
+    unit = units.get(col)
+    if unit is None:
+        return values, labels.axis_label(str(col))
+    if unit == "rad":
+        return np.degrees(values), f"{labels.param_symbol_unit(str(col))[0]} [deg]"
+    sym = labels.param_symbol_unit(str(col))[0]
+    return values, (f"{sym} [{unit}]" if unit not in ("", "1") else sym)
+
+
 def plot_scatter(study, x, y, color_by=None, out=None) -> Figure:
-    """A parameter-metric scatter of any sweep: column ``y`` against column ``x`` of the study
-    index, one point per case, coloured by ``color_by`` (a column) or marked by status
-    (completed o, diverged x, failed/interrupted: left out)."""
+    """A parameter-metric scatter of any sweep: column(s) ``y`` against column ``x`` of the
+    study index, one point per case (completed o, diverged x; failed and interrupted cases left
+    out), or coloured by the column ``color_by``. ``y`` may be a list: one panel each.
+    Units come from the index (angles in rad are drawn in degrees)."""
     from .study import load_study
 
     df = _study_frame(study, load_study)
-    for col in (x, y) + ((color_by,) if color_by else ()):
+    ys = [y] if isinstance(y, str) else list(y)
+    for col in [x] + ys + ([color_by] if color_by else []):
         if col not in df.columns:
             raise KeyError(f"no column {col!r} in the study index; have: {list(df.columns)}")
-    fig = Figure(figsize=(6.5, 4.5), layout="constrained")
-    ax = fig.add_subplot()
+    units = dict(df.attrs.get("units", {}))
     status = df["status"].astype(str) if "status" in df.columns else None
-    if color_by is not None:
-        ok = status.isin(["completed", "diverged"]) if status is not None else slice(None)
-        sub = df[ok]
-        sc = ax.scatter(sub[x], sub[y], c=sub[color_by], cmap="viridis", s=22)
-        fig.colorbar(sc, ax=ax).set_label(labels.axis_label(color_by))
-    elif status is not None:
-        for st, marker in (("completed", "o"), ("diverged", "x")):
-            sub = df[status == st]
-            if len(sub):
-                ax.scatter(sub[x], sub[y], marker=marker, s=22, label=f"{st} ({len(sub)})")
-        ax.legend(fontsize="small")
-    else:
-        ax.scatter(df[x], df[y], s=22)
-    ax.set_xlabel(labels.axis_label(x))
-    ax.set_ylabel(labels.axis_label(y))
-    ax.grid(True, alpha=0.3)
+    ncols = 1 if len(ys) == 1 else (2 if len(ys) <= 4 else 3)
+    nrows = -(-len(ys) // ncols)
+    fig = Figure(figsize=(3.6 * ncols + 2.2 * (ncols == 1), 3.0 * nrows + 1.2 * (nrows == 1)),
+                 layout="constrained")
+    axes = fig.subplots(nrows, ncols, squeeze=False).ravel()
+    xs, xlabel = _study_column(df, x, units)
+    for ax, col in zip(axes, ys):
+        yv, ylabel = _study_column(df, col, units)
+        if color_by is not None:
+            keep = (status.isin(["completed", "diverged"]).to_numpy() if status is not None
+                    else np.ones(len(df), bool))
+            cv, clabel = _study_column(df, color_by, units)
+            sc = ax.scatter(xs[keep], yv[keep], c=cv[keep], cmap="viridis", s=22)
+            fig.colorbar(sc, ax=ax).set_label(clabel)
+        elif status is not None:
+            for st, marker in (("completed", "o"), ("diverged", "x")):
+                sel = (status == st).to_numpy()
+                if sel.any():
+                    ax.scatter(xs[sel], yv[sel], marker=marker, s=22, label=f"{st} ({sel.sum()})")
+            if ax is axes[0]:
+                ax.legend(fontsize="small")
+        else:
+            ax.scatter(xs, yv, s=22)
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel(ylabel)
+        ax.grid(True, alpha=0.3)
+    for ax in axes[len(ys):]:
+        ax.set_visible(False)
     return _finish(fig, out)

@@ -15,6 +15,8 @@ from .study import case_files, load_flutter, load_study
 MAX_HISTORY_FIGURES = 8
 MAX_LINES = 6
 MAX_WAKE_FIGURES = 4
+MAX_SCATTER_FIGURES = 4
+MAX_SCATTER_PANELS = 9
 # Keys that define a scenario of the paper (one figure each); the other varying keys become
 # the lines of that figure (Fig. 4: no pitch, lines by u∞ and α0; Fig. 5: with pitch;
 # Fig. 7: an impulse in Ḣ_x or Ḣ_z).
@@ -80,13 +82,13 @@ def _metric_columns(df, swept):
 
 
 def swept_columns(df) -> list:
-    """Index columns that are case parameters varying over the study (dotted keys)."""
+    """Numeric index columns that are case parameters varying over the study (dotted keys)."""
     out = []
     for col in df.columns:
         name = str(col)
         if name in _BOOKKEEPING or not name.startswith(_PARAM_PREFIXES):
             continue
-        if df[col].nunique(dropna=True) > 1:
+        if df[col].dtype.kind in "fiu" and df[col].nunique(dropna=True) > 1:
             out.append(name)
     return out
 
@@ -100,7 +102,8 @@ def write_report(directory, out_dir=None, log=print) -> list:
       pitch, impulse; Figs. 4, 5, 7), lines by the parameters that vary inside the group;
     - ``wake_<case>.png``: the last wake snapshot of one case per scenario (Figs. 6, 8, 9);
     - ``flutter_map.png``: the flutter boundary, nonlinear vs linear, when the study has one;
-    - ``scatter_<metric>_vs_<parameter>.png``: per-case metrics against each swept parameter.
+    - ``scatter_<parameter>.png``: the per-case metrics of the index (steady and peak values,
+      damping, frequencies, ...) against each swept parameter.
     """
     directory = Path(directory)
     out_dir = Path(out_dir) if out_dir is not None else directory / "figures"
@@ -171,20 +174,20 @@ def write_report(directory, out_dir=None, log=print) -> list:
     if flutter is not None and len(flutter):
         save(plots.plot_flutter_map, "flutter_map.png", flutter)
 
-    # Metrics against each swept parameter.
+    # Metrics against each swept parameter: one figure per parameter, a panel per metric.
     swept = swept_columns(df)
-    metrics = _metric_columns(df, swept)
-    for param in swept[:3]:
-        for metric in _pick_metrics(metrics)[:6]:
-            save(plots.plot_scatter, f"scatter_{_slug(metric)}_vs_{_slug(param)}.png", df,
-                 param, metric)
+    metrics = _pick_metrics(_metric_columns(df, swept))[:MAX_SCATTER_PANELS]
+    if metrics:
+        for param in swept[:MAX_SCATTER_FIGURES]:
+            save(plots.plot_scatter, f"scatter_{_slug(param)}.png", df, param, metrics)
     _write_index(out_dir, written)
     return written
 
 
 def _pick_metrics(metrics):
-    """Metrics worth a scatter first: flutter/damping/frequency/peak/steady values."""
-    rank = ("flutter", "damping", "frequency", "freq", "peak", "steady", "final")
+    """The index metrics in the order they are worth a panel: steady values, peaks, damping,
+    frequencies, linear theory, then the rest (stable within each rank)."""
+    rank = ("steady", "peak", "damping", "frequency", "linear", "final")
 
     def score(name):
         for i, word in enumerate(rank):

@@ -31,7 +31,7 @@ def _study_dir(path) -> Path:
 def _group_frame(grp, dim: str) -> pd.DataFrame:
     """The 1-D variables of an h5py group that lie on dimension ``dim``, as columns in
     creation order (variables of another dimension and netCDF dimension datasets skipped)."""
-    columns, length = {}, None
+    columns, units, long_names, length = {}, {}, {}, None
     for name, obj in _h5.members(grp):
         if not isinstance(obj, h5py.Dataset) or obj.ndim != 1 or _h5.is_dimension_only(obj):
             continue
@@ -44,14 +44,22 @@ def _group_frame(grp, dim: str) -> pd.DataFrame:
         elif len(values) != length:
             continue  # not on this dimension after all
         columns[name] = values
+        attrs = _h5.attrs_of(obj)
+        if "units" in attrs:
+            units[name] = str(attrs["units"])
+        if "long_name" in attrs:
+            long_names[name] = str(attrs["long_name"])
     df = pd.DataFrame(columns)
     df.attrs.update(_h5.attrs_of(grp))
+    df.attrs["units"] = units
+    df.attrs["long_name"] = long_names
     return df
 
 
 def _frame_from_cases(directory: Path) -> pd.DataFrame:
     """An index rebuilt from DIR/cases/*.h5 when neither study.h5 nor summary.csv exists:
-    id (file stem), status, message, steps and every case parameter."""
+    id (file stem), status, message, steps, the `linear.*` attributes, the `metrics.<name>`
+    attributes (as columns `<name>`) and every case parameter."""
     from .case import read_params
 
     rows = []
@@ -65,6 +73,9 @@ def _frame_from_cases(directory: Path) -> pd.DataFrame:
         row = {"id": path.stem, "status": attrs.get("status", ""),
                "message": attrs.get("message", ""), "steps": attrs.get("steps", 0)}
         row.update({k: v for k, v in attrs.items() if k.startswith("linear.")})
+        # per-case metrics, named as in the index (root attributes `metrics.<name>`)
+        row.update({k[len("metrics."):]: v for k, v in attrs.items()
+                    if k.startswith("metrics.")})
         row.update(params)
         rows.append(row)
     if not rows:
@@ -79,7 +90,8 @@ def load_study(directory) -> pd.DataFrame:
     """The study index as a DataFrame, one row per case (dimension ``case`` of DIR/study.h5).
 
     Falls back to DIR/summary.csv, then to an index rebuilt from DIR/cases/*.h5. Text columns
-    are Python str; ``df.attrs`` holds the index's root attributes and ``source`` (the file
+    are Python str; ``df.attrs`` holds the index's root attributes, ``units`` and
+    ``long_name`` (column -> text, from the variables' attributes) and ``source`` (the file
     read). ``directory`` may also be the study.h5 or summary.csv itself.
     """
     given = Path(directory)
