@@ -21,8 +21,11 @@ constexpr int k_pk_iterations = 200;
 enum class Method { p, pk };
 
 bool section_is_valid(const TypicalSection& s) {
-    return s.mu_c > 0.0 && s.r_alpha2 > 0.0 && s.omega_ratio > 0.0 && std::isfinite(s.a) &&
-           std::isfinite(s.x_alpha) && std::isfinite(s.zeta_h) && std::isfinite(s.zeta_alpha) &&
+    const bool finite = std::isfinite(s.mu_c) && std::isfinite(s.r_alpha2) &&
+                        std::isfinite(s.omega_ratio) && std::isfinite(s.a) &&
+                        std::isfinite(s.x_alpha) && std::isfinite(s.zeta_h) &&
+                        std::isfinite(s.zeta_alpha);
+    return finite && s.mu_c > 0.0 && s.r_alpha2 > 0.0 && s.omega_ratio > 0.0 &&
            (s.plunge_free || s.pitch_free);
 }
 
@@ -374,6 +377,7 @@ FlutterPoint find_flutter(const TypicalSection& section, const FlutterOptions& o
     if (!section_is_valid(section)) return none;
     const System system{section, options.lift, method};
     const double v_max = options.max_speed > 0.0 ? options.max_speed : automatic_max_speed(section);
+    if (!std::isfinite(v_max)) return none;
     const int n = std::max(options.scan_points, 2);
     Tracker tracker(system);
     for (int j = 1; j <= n && tracker.any_valid(); ++j) {
@@ -406,7 +410,7 @@ FlutterPoint find_flutter(const TypicalSection& section, const FlutterOptions& o
 
 std::vector<ModeRoot> roots_at(const TypicalSection& section, double speed, LiftDeficiency lift,
                                Method method) {
-    if (!section_is_valid(section) || !(speed >= 0.0)) return {};
+    if (!section_is_valid(section) || !(speed >= 0.0) || !std::isfinite(speed)) return {};
     const System system{section, lift, method};
     Tracker tracker(system);
     tracker.advance(speed);

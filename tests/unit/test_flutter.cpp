@@ -258,3 +258,20 @@ TEST_CASE("linear_results is fast enough for sweeps", "[flutter]") {
     CHECK(std::isfinite(sink));
     CHECK(ms < 10.0);
 }
+
+TEST_CASE("Degenerate sections give NaN, not a hang", "[flutter]") {
+    // Zero pitch frequency (infinite reduced speed), zero inertia ratio, zero mass ratio:
+    // nothing to compute; every result must be NaN (and return promptly).
+    for (int which = 0; which < 3; ++which) {
+        CaseSpec spec = paper_case();
+        if (which == 0) spec.section.f_alpha_hz = 0.0;
+        if (which == 1) spec.section.mu = 0.0;
+        if (which == 2) spec.section.sigma = 0.0;
+        INFO("case " << which);
+        const LinearResults r = linear_results(spec);
+        CHECK(std::isnan(r.flutter_speed));
+        CHECK(std::isnan(r.divergence_speed));
+        CHECK(std::isnan(r.pitch_decay_rate));
+        CHECK(std::isnan(r.plunge_decay_rate));
+    }
+}
