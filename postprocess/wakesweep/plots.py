@@ -187,15 +187,14 @@ def plot_wake(snapshot, t=None, clip_percentile=98.0, ax=None, title=None, out=N
     return _finish(fig, out)
 
 
-_LOAD_NAMES = {"Fn": "F_n at the step end", "Fn_rk": "F_n, RK mean over the step"}
+_LOAD_NAMES = {"Fn": "Fn", "Fn_rk": "Fn_rk (RK mean over the step)"}
 
 
 def wagner_response(case, load="Fn"):
     """(s, load / (ρ π l U² α)) of a sudden start: s = 2Ut/l, α = the case's
     motion.initial.alpha_deg; normalised by the linearised steady normal force as in the paper
-    (Fig. 3). ``load``: ``"Fn"`` (the force of the state at the end of each step) or
-    ``"Fn_rk"`` (its Runge-Kutta-weighted mean over the step, what the equations of motion
-    integrate)."""
+    (Fig. 3). ``load``: the history to use, ``"Fn"`` or ``"Fn_rk"`` (the Runge-Kutta-weighted
+    mean of Fn over the step ending at each time; docs/case-file.md)."""
     if isinstance(case, (str, os.PathLike)):
         case = load_case(case)
     p = case_params(case)
@@ -214,9 +213,9 @@ def plot_wagner(cases, label_by=None, loads=("Fn", "Fn_rk"), exact=True, jones=T
     """The Wagner comparison (paper Fig. 3): the normal force of sudden-start cases,
     Fn/(ρ π l U² α), against s = 2Ut/l, with the exact Wagner function (computed here from
     C(p) = K1/(K0+K1), see :func:`wakesweep.theory.wagner_exact`) and R. T. Jones'
-    approximation. ``loads``: which load histories to draw per case (step-end ``Fn`` and the
-    RK step mean ``Fn_rk`` by default; a discrete-vortex run starts from 0, not from Wagner's
-    1/2, so compare from s ≈ 1 on)."""
+    approximation. ``loads``: which load histories to draw per case (``Fn`` and its RK step
+    mean ``Fn_rk`` by default; a discrete-vortex run starts from 0, not from Wagner's 1/2, so
+    compare from s ≈ 1 on)."""
     cases = _as_cases(cases)
     if isinstance(loads, str):
         loads = [v for v in loads.split(",") if v]
