@@ -44,12 +44,15 @@ def test_plot_kinds_on_a_case(kind, extra, sudden_start, tmp_path, capsys):
     assert_png(out)
 
 
-def test_plot_histories_of_a_study_directory(aeroelastic_cases, tmp_path):
+def test_plot_histories_of_a_study_directory(aeroelastic_cases, tmp_path, capsys):
     root, paths = aeroelastic_cases
     out = tmp_path / "all.png"
     assert cli.main(["plot", "histories", str(root), "-o", str(out), "--label-by",
                      "flow.u_inf", "--label-by", "motion.free"]) == 0
     assert_png(out)
+    # a directory with more cases than --max-cases: an even pick, said on stderr
+    assert cli.main(["plot", "histories", str(root), "-o", str(out), "--max-cases", "3"]) == 0
+    assert "5 cases, plotting 3" in capsys.readouterr().err
 
 
 def test_plot_errors(sudden_start, aeroelastic_cases, tmp_path, capsys):

@@ -35,6 +35,8 @@ def _parser() -> argparse.ArgumentParser:
                       help="histories: comma-separated variables (default Hz,alpha)")
     plot.add_argument("--label-by", action="append", metavar="KEY",
                       help="histories/wagner: legend by this dotted key (repeatable)")
+    plot.add_argument("--max-cases", type=int, default=12,
+                      help="histories/wagner: cases taken from a study directory (default 12)")
     plot.add_argument("--relative", action="store_true",
                       help="histories: plot the change from t = 0 (Fig. 7)")
     plot.add_argument("--loads", default="Fn,Fn_rk",
@@ -55,14 +57,22 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
-def _expand_cases(paths):
+def _expand_cases(paths, max_cases=12):
+    """Case files of PATHS; a study directory stands for its cases, at most ``max_cases`` of
+    them evenly picked (a figure of thousands of lines reads as nothing)."""
+    from .report import _subsample
     from .study import case_files
 
     out = []
     for p in paths:
         path = Path(p)
         if path.is_dir():
-            out.extend(case_files(path))
+            files = case_files(path)
+            if max_cases and len(files) > max_cases:
+                print(f"{path}: {len(files)} cases, plotting {max_cases} of them "
+                      "(--max-cases)", file=sys.stderr)
+                files = _subsample(files, max_cases)
+            out.extend(files)
         else:
             out.append(str(path))
     return out
@@ -72,10 +82,10 @@ def _plot(args) -> int:
     from . import plots
 
     if args.kind == "histories":
-        plots.plot_histories(_expand_cases(args.paths), variables=args.vars,
+        plots.plot_histories(_expand_cases(args.paths, args.max_cases), variables=args.vars,
                              label_by=args.label_by, relative=args.relative, out=args.output)
     elif args.kind == "wagner":
-        plots.plot_wagner(_expand_cases(args.paths), label_by=args.label_by,
+        plots.plot_wagner(_expand_cases(args.paths, args.max_cases), label_by=args.label_by,
                           loads=args.loads, out=args.output)
     elif args.kind == "wake":
         if len(args.paths) != 1:
