@@ -331,7 +331,7 @@ def _study_column(df, col, units=None):
     units = units if units is not None else df.attrs.get("units", {})
     values = np.asarray(df[col], dtype=float)
     unit = units.get(col)
-    if unit is None:
+    if not unit:  # no units attribute (swept keys carry none): the key's own unit
         return values, labels.axis_label(str(col))
     if unit == "rad":
         return np.degrees(values), f"{labels.param_symbol_unit(str(col))[0]} [deg]"

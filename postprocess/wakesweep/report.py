@@ -54,6 +54,18 @@ def _scenario_name(params) -> str:
     return "_".join(parts)
 
 
+def _wake_preference(params):
+    """Sort key of the case whose wake a scenario shows: the largest α0 (the strongest starting
+    vortex, paper Fig. 6 at α0 = 10°), then the lowest u∞, then the shortest run (a case
+    written for its wake figure ends at the figure's time)."""
+    def num(key, default):
+        v = params.get(key)
+        return float(v) if isinstance(v, (int, float)) else default
+
+    return (-num("motion.initial.alpha_deg", 0.0), num("flow.u_inf", 0.0),
+            num("solver.t_end", 0.0))
+
+
 def _subsample(items, n):
     if len(items) <= n:
         return list(items)
@@ -82,7 +94,12 @@ def _metric_columns(df, swept):
 
 
 def swept_columns(df) -> list:
-    """Numeric index columns that are case parameters varying over the study (dotted keys)."""
+    """Numeric index columns that are case parameters varying over the study: the index's
+    `swept_keys` attribute when it has one, else the dotted parameter columns that vary."""
+    declared = df.attrs.get("swept_keys")
+    if isinstance(declared, str) and declared.strip():
+        keys = [k.strip() for k in declared.split(",") if k.strip() in df.columns]
+        return [k for k in keys if df[k].dtype.kind in "fiu" and df[k].nunique(dropna=True) > 1]
     out = []
     for col in df.columns:
         name = str(col)
@@ -100,7 +117,8 @@ def write_report(directory, out_dir=None, log=print) -> list:
     - ``wagner.png``: sudden-start cases against Wagner's function (Fig. 3);
     - ``histories_<n>_<scenario>.png``: aeroelastic cases grouped by scenario (no pitch, with
       pitch, impulse; Figs. 4, 5, 7), lines by the parameters that vary inside the group;
-    - ``wake_<case>.png``: the last wake snapshot of one case per scenario (Figs. 6, 8, 9);
+    - ``wake_<case>.png``: the last wake snapshot of one case per scenario, the one with the
+      largest α0, then lowest u∞, then shortest run (Figs. 6, 8, 9);
     - ``flutter_map.png``: the flutter boundary, nonlinear vs linear, when the study has one;
     - ``scatter_<parameter>.png``: the per-case metrics of the index (steady and peak values,
       damping, frequencies, ...) against each swept parameter.
@@ -143,7 +161,8 @@ def write_report(directory, out_dir=None, log=print) -> list:
     # Fig. 3: the Wagner problem.
     sudden = [p for p in good if is_sudden_start(cases[p])]
     if sudden:
-        save(plots.plot_wagner, "wagner.png", [load_case(p) for p in _subsample(sudden, MAX_LINES)])
+        save(plots.plot_wagner, "wagner.png", [load_case(p) for p in _subsample(sudden, MAX_LINES)],
+             loads=("Fn",) if len(sudden) > 1 else ("Fn", "Fn_rk"))
 
     # Figs. 4, 5, 7: histories by scenario.
     groups = {}
@@ -160,7 +179,7 @@ def write_report(directory, out_dir=None, log=print) -> list:
         chosen = _subsample(members, MAX_LINES)
         save(plots.plot_histories, f"histories_{n}_{_slug(_scenario_name(params))}.png",
              [load_case(p) for p in chosen], variables=variables, relative=impulse)
-        wake_cases.append(chosen[-1])
+        wake_cases.append(min(members, key=lambda p: _wake_preference(cases[p])))
 
     # Figs. 6, 8, 9: wake snapshots (one case per scenario; a sudden start when nothing else).
     if not wake_cases and sudden:
