@@ -1,0 +1,63 @@
+#pragma once
+// Study files: a `base:` case and a `sweep:` of overrides, read into the list of resolved
+// cases, all validated before anything runs (grammar in docs/study-file.md).
+//
+//   study: {name: flutter_scan, seed: 1, description: "..."}   # all optional
+//   base: { ...a case, the case-file schema (config.hpp)... }   # optional: all defaults
+//   sweep:                                                      # required, not empty
+//     grid:  {KEY: VALUES, ...}        # cartesian product, one factor per key
+//     zip:   {KEY: VALUES, ...}        # advanced together (equal lengths); or a list of such
+//                                      # maps (several zip groups)
+//     list:  [{KEY: VALUE, ...}, ...]  # explicit cases (one factor)
+//     lhs:   {samples: N, seed: S, bounds: {KEY: [LO, HI], ...}}   # Latin hypercube
+//   VALUES: a YAML list of values, or one generator
+//     {linspace: [START, STOP, NUM]}   {logspace: [START_EXP, STOP_EXP, NUM]}
+//     {geomspace: [START, STOP, NUM]}  {range: [START, STOP, STEP]}
+// KEY is a dotted case key ("flow.u_inf"); output.* and solver.threads cannot be swept (they
+// do not change a case: they are not part of its id). The factors are the grid keys, the zip
+// groups, the list and the lhs in the order they are written; the cases are their product,
+// the LAST factor varying fastest. Generated values go through the case parser like written
+// ones.
+//
+// Every error is an InputError "FILE:LINE:COL: error: ...; expected ..." pointing into the
+// study file: at the offending key or value of the sweep, at the base key a case rejects, or,
+// for a value a generator made, at the generator.
+
+#include "wakesweep/io/input_error.hpp"
+#include "wakesweep/model/case_spec.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace wakesweep::io {
+
+// One case of a study.
+struct StudyCase {
+    std::size_t index = 0;          // position in the sweep's expansion order [-]
+    model::CaseSpec spec;           // the resolved case
+    std::string id;                 // study::case_hash of its parameters: 16 hex digits
+    std::vector<std::string> swept; // canonical value text of each swept key (Study order)
+};
+
+struct Study {
+    std::string file;                    // path of the study file (for messages)
+    std::string name;                    // study.name; default: the file name without .yaml
+    std::uint64_t seed = 0;              // study.seed (default seed of lhs) [-]
+    std::string description;             // study.description
+    std::vector<std::string> swept_keys; // every swept key, in order of first appearance
+    std::vector<std::string> factors;    // one line per factor: "grid flow.u_inf: 26 values"
+    std::vector<StudyCase> cases;        // in expansion order
+    // The resolved study (DIR/study.yaml): a study file again, with the base case written
+    // out in full (every default filled in) and the sweep as given; it gives the same cases.
+    std::string resolved_yaml;
+};
+
+// Reads, parses and validates a study file; throws InputError (also when it cannot be read).
+Study load_study(const std::string& path);
+
+// The same from YAML text; `filename` is used in messages and for the default name.
+Study parse_study_text(const std::string& text, const std::string& filename);
+
+} // namespace wakesweep::io

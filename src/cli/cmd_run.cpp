@@ -1,0 +1,253 @@
+// `wakesweep run STUDY.yaml -o DIR`: runs a study (resumable) on threads, or on MPI ranks when
+// started by mpirun/srun, into DIR/study.yaml, DIR/cases/<id>.h5, DIR/study.h5, DIR/summary.csv.
+#include "wakesweep/cli/commands.hpp"
+#include "wakesweep/io/study_case.hpp"
+#include "wakesweep/io/study_config.hpp"
+#include "wakesweep/io/study_index.hpp"
+#include "wakesweep/study/cost.hpp"
+#include "wakesweep/study/mpi_farm.hpp"
+#include "wakesweep/study/study_runner.hpp"
+
+#include <fmt/core.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace wakesweep;
+
+struct RunArgs {
+    std::string input;
+    std::string output;
+    int jobs = 0;
+    bool force = false;
+    bool retry_failed = false;
+    std::string shard;
+    bool no_fsync = false;
+    double progress_every = 0.0;
+};
+
+std::string duration_text(double s) {
+    if (!std::isfinite(s)) return "--";
+    const auto total = static_cast<long long>(std::llround(s));
+    if (total < 60) return fmt::format("{}s", total);
+    if (total < 3600) return fmt::format("{}m{:02}s", total / 60, total % 60);
+    return fmt::format("{}h{:02}m", total / 3600, (total % 3600) / 60);
+}
+
+// Progress on the root: a bar redrawn in place on a terminal, a plain line otherwise.
+class ProgressPrinter {
+  public:
+    explicit ProgressPrinter(bool tty) : m_tty(tty) {}
+    void operator()(const study::StudyProgress& p) {
+        const std::size_t ended = p.done + p.interrupted;
+        if (m_tty) {
+            constexpr std::size_t k_width = 30;
+            const std::size_t filled = p.to_run == 0 ? k_width : k_width * ended / p.to_run;
+            std::string bar(filled, '#');
+            bar.resize(k_width, '.');
+            fmt::print(stderr,
+                       "\r[{}] {}/{}  done {}  diverged {}  failed {}  running {}  ETA {}   ", bar,
+                       ended, p.to_run, p.completed, p.diverged, p.failed, p.running,
+                       duration_text(p.eta));
+            if (p.final) fmt::print(stderr, "\n");
+        } else {
+            fmt::print(stderr,
+                       "wakesweep: {}/{} cases ended ({:.0f}%): {} completed, {} diverged, {} "
+                       "failed, {} interrupted, {} running; {} elapsed, ETA {}\n",
+                       ended, p.to_run,
+                       p.to_run == 0
+                           ? 100.0
+                           : 100.0 * static_cast<double>(ended) / static_cast<double>(p.to_run),
+                       p.completed, p.diverged, p.failed, p.interrupted, p.running,
+                       duration_text(p.elapsed), duration_text(p.eta));
+        }
+        std::fflush(stderr);
+    }
+
+  private:
+    bool m_tty;
+};
+
+void write_atomically(const fs::path& path, const std::string& text) {
+    const fs::path part = path.string() + "." + std::to_string(::getpid()) + ".part";
+    {
+        std::ofstream out(part, std::ios::binary | std::ios::trunc);
+        out << text;
+        out.close();
+        if (!out) throw std::runtime_error("cannot write " + part.string());
+    }
+    fs::rename(part, path);
+}
+
+int run_command(const RunArgs& args) {
+    std::unique_ptr<study::MpiFarm> farm;
+    if (study::mpi_launched()) {
+        if (study::mpi_compiled())
+            farm = std::make_unique<study::MpiFarm>();
+        else if (study::mpi_launched_size() > 1)
+            throw std::runtime_error("started by an MPI launcher with several ranks, but this "
+                                     "wakesweep was built without MPI: every rank would run the "
+                                     "whole study");
+    }
+    const bool root = farm == nullptr || farm->root();
+    const bool distributed = farm != nullptr && farm->size() > 1;
+    try {
+        io::Study s;
+        try {
+            s = io::load_study(args.input);
+        } catch (const io::InputError& e) {
+            if (root) fmt::print(stderr, "{}\n", e.what());
+            return cli::k_exit_bad_input; // every rank reads the same file and fails alike
+        }
+        study::Shard shard;
+        try {
+            if (!args.shard.empty()) shard = study::parse_shard(args.shard);
+        } catch (const std::invalid_argument& e) {
+            if (root) fmt::print(stderr, "wakesweep run: --shard: {}\n", e.what());
+            return cli::k_exit_bad_input;
+        }
+
+        // The root prepares DIR; the others wait for it (the broadcast is the barrier).
+        const fs::path dir(args.output);
+        const fs::path cases_dir = dir / "cases";
+        std::string setup_error;
+        if (root) {
+            try {
+                fs::create_directories(cases_dir);
+                write_atomically(dir / "study.yaml", s.resolved_yaml);
+            } catch (const std::exception& e) {
+                setup_error = e.what();
+                if (setup_error.empty()) setup_error = "cannot prepare the output directory";
+            }
+        }
+        if (distributed) setup_error = farm->broadcast(setup_error);
+        if (!setup_error.empty()) {
+            if (root) fmt::print(stderr, "wakesweep run: {}: {}\n", dir.string(), setup_error);
+            return cli::k_exit_failed;
+        }
+
+        const int hardware = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+        const int ranks_here = farm != nullptr ? std::max(farm->local_size(), 1) : 1;
+        const int jobs = args.jobs > 0 ? args.jobs : std::max(1, hardware / ranks_here);
+
+        std::vector<double> cost;
+        cost.reserve(s.cases.size());
+        for (const io::StudyCase& c : s.cases) cost.push_back(study::expected_cost(c.spec));
+        const auto case_path = [&](std::size_t i) {
+            return (cases_dir / (s.cases[i].id + ".h5")).string();
+        };
+        study::CaseStore store;
+        store.stored = [&](std::size_t i) {
+            return io::read_study_case(case_path(i), i, s.cases[i].id);
+        };
+        const bool durable = !args.no_fsync;
+        store.run = [&](std::size_t i, int kernel_threads, const std::atomic<bool>& stop) {
+            model::CaseSpec spec = s.cases[i].spec;
+            if (spec.solver.threads == 0) spec.solver.threads = kernel_threads;
+            return io::run_study_case(spec, case_path(i), {s.name, i, s.cases[i].id}, &stop,
+                                      durable);
+        };
+
+        study::StudyRunOptions options;
+        options.jobs = jobs;
+        options.policy.force = args.force;
+        options.policy.retry_failed = args.retry_failed;
+        options.shard = shard;
+        options.stop = cli::install_stop_handlers();
+        const bool tty = ::isatty(STDERR_FILENO) == 1;
+        options.progress_interval =
+            args.progress_every > 0.0 ? args.progress_every : (tty ? 0.5 : 5.0);
+        if (root) options.progress = ProgressPrinter(tty);
+
+        if (root)
+            fmt::print("wakesweep run: study {} ({} cases{}) into {} with {} rank{} x {} "
+                       "thread{}\n",
+                       s.name, s.cases.size(),
+                       shard.count > 1 ? fmt::format(", shard {}/{}", shard.index, shard.count)
+                                       : std::string(),
+                       dir.string(), distributed ? farm->size() : 1, distributed ? "s" : "", jobs,
+                       jobs == 1 ? "" : "s");
+        std::fflush(stdout);
+        const auto t0 = std::chrono::steady_clock::now();
+        const study::StudyRunReport report = study::run_study(cost, store, options, farm.get());
+        const double wall =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+        if (root) {
+            io::write_study_index(dir.string(), s, report.rows);
+            std::size_t status_count[5] = {0, 0, 0, 0, 0}; // the four statuses and pending
+            for (const auto& row : report.rows)
+                ++status_count[row ? static_cast<std::size_t>(row->status) : 4];
+            const study::StudyProgress& c = report.counts;
+            fmt::print("wakesweep run: {} cases in the study: {} completed, {} diverged, {} "
+                       "failed, {} interrupted, {} pending; this run: {} ran, {} skipped "
+                       "(already done), {:.2f} s\n",
+                       s.cases.size(), status_count[0], status_count[1], status_count[2],
+                       status_count[3], status_count[4], c.done + c.interrupted, c.skipped, wall);
+            fmt::print("wakesweep run: index {} and {}\n", (dir / "study.h5").string(),
+                       (dir / "summary.csv").string());
+            if (report.interrupted)
+                fmt::print("wakesweep run: stopped with {} case{} of this {} not done; run the "
+                           "same command again to resume\n",
+                           report.unfinished, report.unfinished == 1 ? "" : "s",
+                           shard.count > 1 ? "shard" : "study");
+            else if (report.failed > 0)
+                fmt::print("wakesweep run: {} case{} failed (see the message column; "
+                           "--retry-failed runs them again)\n",
+                           report.failed, report.failed == 1 ? "" : "s");
+            std::fflush(stdout);
+        }
+        if (report.interrupted) return cli::k_exit_interrupted;
+        if (report.failed > 0) return cli::k_exit_failed;
+        return cli::k_exit_ok;
+    } catch (const std::exception& e) {
+        if (distributed) {
+            fmt::print(stderr, "wakesweep run (rank {}): error: {}\n", farm->rank(), e.what());
+            std::fflush(stderr);
+            farm->abort(cli::k_exit_failed); // the other ranks would wait for this one
+        }
+        throw;
+    }
+}
+
+wakesweep::cli::CommandRunner add_run(CLI::App& app) {
+    auto args = std::make_shared<RunArgs>();
+    CLI::App* sub = app.add_subcommand(
+        "run", "Run a study (threads, or MPI ranks under mpirun); re-run to resume");
+    sub->add_option("STUDY", args->input, "study file (YAML)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    sub->add_option("-o,--output", args->output, "output directory")->required();
+    sub->add_option("-j,--jobs", args->jobs,
+                    "threads per process (default: the cores of the node / ranks on it)")
+        ->check(CLI::PositiveNumber);
+    sub->add_flag("--force", args->force, "run every case again, even those already done");
+    sub->add_flag("--retry-failed", args->retry_failed, "run the failed cases again");
+    sub->add_option("--shard", args->shard,
+                    "run only slice i of N (1 <= i <= N), e.g. a job array's task");
+    sub->add_flag("--no-fsync", args->no_fsync,
+                  "do not fsync each case file before its rename (faster on slow disks; a "
+                  "power loss may then lose finished cases, a kill never does)");
+    sub->add_option("--progress-every", args->progress_every,
+                    "seconds between progress reports (default 0.5 on a terminal, 5 otherwise)");
+    return [args]() -> int { return run_command(*args); };
+}
+
+} // namespace
+
+WAKESWEEP_REGISTER_COMMAND("run", add_run)

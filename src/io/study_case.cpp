@@ -1,0 +1,137 @@
+#include "wakesweep/io/study_case.hpp"
+
+#include "wakesweep/io/case_writer.hpp"
+#include "wakesweep/io/config.hpp"
+#include "wakesweep/io/run_case.hpp"
+#include "wakesweep/model/simulation.hpp"
+#include "wakesweep/study/metrics.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <memory>
+#include <variant>
+
+namespace wakesweep::io {
+
+namespace {
+
+// Streams into the case file and keeps the histories for the metrics.
+class Tee final : public model::Observer {
+  public:
+    Tee(model::Observer& a, model::Observer& b) : m_a(a), m_b(b) {}
+    void history(const model::HistorySample& s) override {
+        m_a.history(s);
+        m_b.history(s);
+    }
+    void wake(const model::WakeSnapshot& s) override {
+        m_a.wake(s);
+        m_b.wake(s);
+    }
+
+  private:
+    model::Observer& m_a;
+    model::Observer& m_b;
+};
+
+} // namespace
+
+study::CaseResult run_study_case(const model::CaseSpec& spec, const std::string& path,
+                                 const StudyCaseLabel& label, const std::atomic<bool>* stop,
+                                 bool durable) {
+    study::CaseResult result;
+    result.index = label.index;
+    std::unique_ptr<CaseWriter> writer;
+    try {
+        CaseWriterOptions options;
+        options.durable = durable;
+        writer = std::make_unique<CaseWriter>(path, options);
+    } catch (const std::exception& e) {
+        result.status = model::CaseStatus::failed;
+        result.message = std::string("cannot write the case file: ") + e.what();
+        return result;
+    }
+    study::HistoryRecorder recorder;
+    Tee tee(*writer, recorder);
+    model::CaseOutcome outcome;
+    const auto t0 = std::chrono::steady_clock::now();
+    try {
+        model::Simulation simulation(spec);
+        outcome = simulation.run(tee, stop);
+    } catch (const std::exception& e) {
+        outcome.status = model::CaseStatus::failed;
+        outcome.message = std::string("simulation error: ") + e.what();
+    }
+    result.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    result.status = outcome.status;
+    result.message = outcome.message;
+    result.steps = outcome.steps;
+    try {
+        CaseMetadata meta;
+        meta.config = to_yaml(spec);
+        meta.parameters = flatten(spec);
+        try {
+            meta.attributes = linear_attributes(spec);
+        } catch (const std::exception&) {
+            meta.attributes.clear(); // no linear reference for this section: the case stands
+        }
+        // The metrics take the linear speeds from the attributes just computed (once per case).
+        study::LinearSpeeds linear;
+        for (const auto& [name, value] : meta.attributes) {
+            const double* number = std::get_if<double>(&value);
+            if (number == nullptr) continue;
+            if (name == "linear.flutter_speed") linear.flutter_speed = *number;
+            if (name == "linear.flutter_frequency_hz") linear.flutter_frequency_hz = *number;
+            if (name == "linear.divergence_speed") linear.divergence_speed = *number;
+        }
+        result.metrics = study::compute_metrics(spec, recorder.histories(), linear);
+        meta.attributes.emplace_back("case_id", label.id);
+        meta.attributes.emplace_back("case_hash", label.id);
+        meta.attributes.emplace_back("case_index", static_cast<double>(label.index));
+        meta.attributes.emplace_back("study", label.study);
+        meta.attributes.emplace_back("wall_time", result.wall_time);
+        const auto info = study::metric_info();
+        for (std::size_t i = 0; i < info.size(); ++i)
+            meta.attributes.emplace_back(std::string("metrics.") + info[i].name, result.metrics[i]);
+        writer->finish(outcome, meta);
+    } catch (const std::exception& e) {
+        writer->abort();
+        result.status = model::CaseStatus::failed;
+        result.message = std::string("cannot write the case file: ") + e.what();
+    }
+    if (result.metrics.empty())
+        result.metrics.assign(study::metric_info().size(),
+                              std::numeric_limits<double>::quiet_NaN());
+    return result;
+}
+
+std::optional<study::CaseResult> read_study_case(const std::string& path, std::size_t index,
+                                                 const std::string& hash) noexcept {
+    try {
+        const CaseFileInfo info = read_case_info(path);
+        if (!info.ok) return std::nullopt;
+        const auto stored_hash = info.strings.find("case_hash");
+        if (stored_hash == info.strings.end() || stored_hash->second != hash) return std::nullopt;
+        const std::optional<model::CaseStatus> status = study::parse_status(info.status);
+        if (!status) return std::nullopt;
+        study::CaseResult r;
+        r.index = index;
+        r.status = *status;
+        r.message = info.message;
+        const auto number = [&](const std::string& name) {
+            const auto it = info.numbers.find(name);
+            return it == info.numbers.end() ? std::numeric_limits<double>::quiet_NaN() : it->second;
+        };
+        r.wall_time = number("wall_time");
+        const double steps = number("steps");
+        r.steps = std::isfinite(steps) ? static_cast<std::int64_t>(steps) : 0;
+        for (const study::MetricInfo& m : study::metric_info())
+            r.metrics.push_back(number(std::string("metrics.") + m.name));
+        return r;
+    } catch (...) {
+        return std::nullopt;
+    }
+}
+
+} // namespace wakesweep::io

@@ -1,0 +1,769 @@
+#include "wakesweep/io/study_config.hpp"
+
+#include "wakesweep/io/case_writer.hpp"
+#include "wakesweep/io/config.hpp"
+#include "wakesweep/study/case_id.hpp"
+#include "wakesweep/study/doe.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <string_view>
+#include <unordered_map>
+
+namespace wakesweep::io {
+
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Messages
+// ---------------------------------------------------------------------------------------------
+
+[[noreturn]] void fail(const std::string& file, const YAML::Mark& mark, std::string problem,
+                       std::string expected) {
+    const int line = mark.is_null() ? 0 : mark.line + 1;
+    const int column = mark.is_null() ? 0 : mark.column + 1;
+    throw InputError(file, line, column, std::move(problem), std::move(expected));
+}
+
+std::string position(const YAML::Mark& mark) {
+    return mark.is_null() ? std::string("an unknown position")
+                          : fmt::format("{}:{}", mark.line + 1, mark.column + 1);
+}
+
+std::string describe(const YAML::Node& node) {
+    switch (node.Type()) {
+    case YAML::NodeType::Null:
+        return "no value";
+    case YAML::NodeType::Map:
+        return "a map";
+    case YAML::NodeType::Sequence:
+        return "a list";
+    case YAML::NodeType::Scalar:
+        if (node.Tag() == "!") return fmt::format("the quoted string '{}'", node.Scalar());
+        return fmt::format("'{}'", node.Scalar());
+    case YAML::NodeType::Undefined:
+        break;
+    }
+    return "nothing";
+}
+
+std::string join(const std::vector<std::string>& items) {
+    std::string out;
+    for (const std::string& item : items) out += (out.empty() ? "" : ", ") + item;
+    return out;
+}
+
+// Short text of a value for messages and plans ("5.0", "[x, z]").
+std::string value_text(const YAML::Node& node) {
+    if (node.IsScalar()) return node.Scalar();
+    YAML::Emitter out;
+    out << YAML::Flow << node;
+    return out.c_str();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Scalars (strict, as in case files: no quoted numbers, no booleans, finite)
+// ---------------------------------------------------------------------------------------------
+
+bool plain_scalar(const YAML::Node& node) {
+    if (!node.IsScalar()) return false;
+    const std::string& tag = node.Tag();
+    return tag == "?" || tag.empty() || tag == "tag:yaml.org,2002:float" ||
+           tag == "tag:yaml.org,2002:int";
+}
+
+std::string lower(std::string_view s) {
+    std::string out(s);
+    std::transform(out.begin(), out.end(), out.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return out;
+}
+
+std::optional<double> parse_real(const std::string& text) {
+    std::string_view digits = text;
+    if (!digits.empty() && digits.front() == '+') digits.remove_prefix(1);
+    if (digits.empty()) return std::nullopt;
+    double value = 0;
+    const char* last = digits.data() + digits.size();
+    const auto [ptr, ec] = std::from_chars(digits.data(), last, value, std::chars_format::general);
+    if (ec != std::errc() || ptr != last) return std::nullopt;
+    return value;
+}
+
+std::optional<std::int64_t> parse_integer(const std::string& text) {
+    std::string_view digits = text;
+    if (!digits.empty() && digits.front() == '+') digits.remove_prefix(1);
+    if (digits.empty()) return std::nullopt;
+    std::int64_t value = 0;
+    const char* last = digits.data() + digits.size();
+    const auto [ptr, ec] = std::from_chars(digits.data(), last, value);
+    if (ec != std::errc() || ptr != last) return std::nullopt;
+    return value;
+}
+
+bool non_finite_text(const std::string& text) {
+    std::string body = lower(text);
+    if (!body.empty() && (body.front() == '+' || body.front() == '-')) body.erase(0, 1);
+    return body == ".inf" || body == ".nan" || body == "inf" || body == "nan" || body == "infinity";
+}
+
+double real_value(const YAML::Node& node, const std::string& file, const std::string& what) {
+    if (!plain_scalar(node))
+        fail(file, node.Mark(), fmt::format("{} must be a number, got {}", what, describe(node)),
+             "a finite number (unquoted)");
+    const std::string& text = node.Scalar();
+    if (non_finite_text(text))
+        fail(file, node.Mark(), fmt::format("{} must be finite, got '{}'", what, text),
+             "a finite number");
+    const std::optional<double> value = parse_real(text);
+    if (!value || !std::isfinite(*value))
+        fail(file, node.Mark(), fmt::format("{} must be a number, got '{}'", what, text),
+             "a finite number (unquoted)");
+    return *value;
+}
+
+std::int64_t integer_value(const YAML::Node& node, const std::string& file, const std::string& what,
+                           std::int64_t minimum) {
+    if (!plain_scalar(node))
+        fail(file, node.Mark(), fmt::format("{} must be an integer, got {}", what, describe(node)),
+             fmt::format("an integer >= {}", minimum));
+    const std::optional<std::int64_t> value = parse_integer(node.Scalar());
+    if (!value)
+        fail(file, node.Mark(), fmt::format("{} must be an integer, got '{}'", what, node.Scalar()),
+             fmt::format("an integer >= {}", minimum));
+    if (*value < minimum)
+        fail(file, node.Mark(), fmt::format("{} must be >= {}, got {}", what, minimum, *value),
+             fmt::format("an integer >= {}", minimum));
+    return *value;
+}
+
+std::string string_value(const YAML::Node& node, const std::string& file, const std::string& what) {
+    if (!node.IsScalar())
+        fail(file, node.Mark(), fmt::format("{} must be a text, got {}", what, describe(node)),
+             "a text");
+    return node.Scalar();
+}
+
+// Shortest text that reads back to the same double, with a '.' in the mantissa (as to_yaml).
+std::string format_real(double value) {
+    std::string text = fmt::format("{}", value);
+    const std::size_t exponent = text.find('e');
+    if (text.substr(0, exponent).find('.') == std::string::npos)
+        text.insert(exponent == std::string::npos ? text.size() : exponent, ".0");
+    return text;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Maps
+// ---------------------------------------------------------------------------------------------
+
+struct Entry {
+    std::string name;
+    YAML::Node key;
+    YAML::Node value;
+};
+
+// The pairs of a map, keys checked to be unique scalars and, when `allowed` is not empty,
+// among `allowed`.
+std::vector<Entry> entries(const YAML::Node& map, const std::string& file, const std::string& where,
+                           const std::vector<std::string>& allowed) {
+    const std::string expected =
+        allowed.empty() ? std::string("a dotted case key") : "one of the keys " + join(allowed);
+    std::vector<Entry> out;
+    std::map<std::string, YAML::Mark> seen;
+    for (const auto& pair : map) { // by value: it->first would refer into a temporary
+        const YAML::Node key = pair.first;
+        const YAML::Node value = pair.second;
+        if (!key.IsScalar())
+            fail(file, key.Mark(), fmt::format("{} used as a key in {}", describe(key), where),
+                 expected);
+        const std::string& name = key.Scalar();
+        if (const auto [first, inserted] = seen.emplace(name, key.Mark()); !inserted)
+            fail(file, key.Mark(),
+                 fmt::format("duplicate key '{}' in {} (first given at {})", name, where,
+                             position(first->second)),
+                 "each key at most once in a map");
+        if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
+            std::string hint;
+            for (const std::string& a : allowed)
+                if (lower(a).find(lower(name)) != std::string::npos ||
+                    lower(name).find(lower(a)) != std::string::npos)
+                    hint = fmt::format(" (did you mean '{}'?)", a);
+            fail(file, key.Mark(), fmt::format("unknown key '{}' in {}{}", name, where, hint),
+                 expected);
+        }
+        out.push_back({name, key, value});
+    }
+    return out;
+}
+
+const Entry* find(const std::vector<Entry>& list, std::string_view name) {
+    for (const Entry& e : list)
+        if (e.name == name) return &e;
+    return nullptr;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The sweep
+// ---------------------------------------------------------------------------------------------
+
+// A value a level sets: written in the file, or generated.
+struct ValueRef {
+    YAML::Node node;       // the value node (a file node keeps its position)
+    YAML::Mark key_mark;   // position of the swept key
+    YAML::Mark origin;     // where a rejected generated value points (the generator)
+    std::string generated; // "" for a written value, else what made it ("value 3 of linspace")
+};
+
+const std::vector<std::string> k_generators{"linspace", "logspace", "geomspace", "range"};
+const std::vector<std::string> k_sweep_kinds{"grid", "zip", "list", "lhs"};
+
+class SweepReader {
+  public:
+    SweepReader(std::string file, std::uint64_t seed) : m_file(std::move(file)), m_seed(seed) {}
+
+    void read(const YAML::Node& sweep_key, const YAML::Node& sweep) {
+        if (!sweep.IsDefined() || sweep.IsNull())
+            fail(m_file, sweep_key.Mark(), "the sweep is empty",
+                 "a map with at least one of grid, zip, list, lhs");
+        if (!sweep.IsMap())
+            fail(m_file, sweep.Mark(), fmt::format("sweep must be a map, got {}", describe(sweep)),
+                 "a map with at least one of grid, zip, list, lhs");
+        const std::vector<Entry> kinds = entries(sweep, m_file, "sweep", k_sweep_kinds);
+        if (kinds.empty())
+            fail(m_file, sweep.Mark(), "the sweep is empty",
+                 "a map with at least one of grid, zip, list, lhs");
+        for (const Entry& kind : kinds) {
+            if (kind.name == "grid") read_grid(kind);
+            if (kind.name == "zip") read_zip(kind);
+            if (kind.name == "list") read_list(kind);
+            if (kind.name == "lhs") read_lhs(kind);
+        }
+    }
+
+    const study::Design& design() const { return m_design; }
+    const std::vector<ValueRef>& values() const { return m_values; }
+    const std::vector<std::string>& swept_keys() const { return m_order; }
+    const std::vector<std::string>& factor_lines() const { return m_lines; }
+
+  private:
+    // A swept key: a case key that defines the case, swept once in the whole sweep.
+    void check_key(const Entry& e) {
+        const std::string& key = e.name;
+        if (!is_case_key(key)) {
+            const std::optional<std::string> near = closest_case_key(key);
+            std::string problem = fmt::format("unknown case key '{}'", key);
+            if (near)
+                problem += fmt::format(" (did you mean '{}'?)", *near);
+            else if (key.find('.') == std::string::npos)
+                problem += " (swept keys are dotted, e.g. 'flow.u_inf')";
+            fail(m_file, e.key.Mark(), problem,
+                 "a dotted key of the case schema (docs/study-file.md)");
+        }
+        if (!study::is_identity_key(key))
+            fail(m_file, e.key.Mark(),
+                 fmt::format("'{}' cannot be swept: it does not change a case (output cadence "
+                             "and kernel threads are not part of a case's id)",
+                             key),
+                 "a key that defines the physics or numerics of a case; set it in base");
+        if (const auto [first, inserted] = m_swept_at.emplace(key, e.key.Mark()); !inserted)
+            fail(m_file, e.key.Mark(),
+                 fmt::format("'{}' is swept twice (first at {})", key, position(first->second)),
+                 "each key in one place of the sweep");
+        m_order.push_back(key);
+    }
+
+    std::size_t add_value(YAML::Node node, const YAML::Mark& key_mark, const YAML::Mark& origin,
+                          std::string generated) {
+        m_values.push_back({std::move(node), key_mark, origin, std::move(generated)});
+        return m_values.size() - 1;
+    }
+
+    // The values of one key: a list, or a generator map.
+    std::vector<std::size_t> read_values(const Entry& e) {
+        const YAML::Node& spec = e.value;
+        const std::string expected =
+            "a list of values or a generator such as {linspace: [start, stop, num]}";
+        std::vector<std::size_t> out;
+        if (spec.IsSequence()) {
+            if (spec.size() == 0)
+                fail(m_file, spec.Mark(), fmt::format("'{}' has no values", e.name), expected);
+            for (const auto& item : spec)
+                out.push_back(add_value(item, e.key.Mark(), item.Mark(), ""));
+            return out;
+        }
+        if (!spec.IsMap())
+            fail(m_file, spec.IsNull() ? e.key.Mark() : spec.Mark(),
+                 fmt::format("the values of '{}' must be a list or a generator, got {}", e.name,
+                             describe(spec)),
+                 expected);
+        const std::vector<Entry> gens =
+            entries(spec, m_file, fmt::format("the values of '{}'", e.name), k_generators);
+        if (gens.size() != 1)
+            fail(m_file, spec.Mark(),
+                 fmt::format("the values of '{}' must be one generator, got {}", e.name,
+                             gens.size()),
+                 "one of {linspace: [start, stop, num]}, {logspace: [start_exp, stop_exp, num]}, "
+                 "{geomspace: [start, stop, num]}, {range: [start, stop, step]}");
+        const Entry& g = gens.front();
+        const std::string args_expected =
+            g.name == "range" ? "[start, stop, step]"
+                              : (g.name == "logspace" ? "[start_exponent, stop_exponent, num]"
+                                                      : "[start, stop, num]");
+        const YAML::Node& args = g.value;
+        if (!args.IsSequence() || args.size() != 3)
+            fail(m_file, args.IsNull() ? g.key.Mark() : args.Mark(),
+                 fmt::format("{} of '{}' takes three arguments, got {}", g.name, e.name,
+                             describe(args)),
+                 "a list " + args_expected);
+        const std::string what = fmt::format("{} of '{}'", g.name, e.name);
+        std::vector<std::string> texts;
+        try {
+            if (g.name == "range") {
+                const auto i0 =
+                    plain_scalar(args[0]) ? parse_integer(args[0].Scalar()) : std::nullopt;
+                const auto i1 =
+                    plain_scalar(args[1]) ? parse_integer(args[1].Scalar()) : std::nullopt;
+                const auto i2 =
+                    plain_scalar(args[2]) ? parse_integer(args[2].Scalar()) : std::nullopt;
+                if (i0 && i1 && i2) {
+                    for (const std::int64_t v : study::range_integers(*i0, *i1, *i2))
+                        texts.push_back(std::to_string(v));
+                } else {
+                    const double a = real_value(args[0], m_file, what + ": start");
+                    const double b = real_value(args[1], m_file, what + ": stop");
+                    const double s = real_value(args[2], m_file, what + ": step");
+                    for (const double v : study::range_values(a, b, s))
+                        texts.push_back(format_real(v));
+                }
+            } else {
+                const bool log = g.name == "logspace";
+                const double a =
+                    real_value(args[0], m_file, what + (log ? ": start exponent" : ": start"));
+                const double b =
+                    real_value(args[1], m_file, what + (log ? ": stop exponent" : ": stop"));
+                const std::int64_t n = integer_value(args[2], m_file, what + ": num", 1);
+                const std::vector<double> v = g.name == "linspace" ? study::linspace(a, b, n)
+                                              : log                ? study::logspace(a, b, n)
+                                                                   : study::geomspace(a, b, n);
+                for (const double x : v) texts.push_back(format_real(x));
+            }
+        } catch (const std::invalid_argument& error) {
+            fail(m_file, args.Mark(), fmt::format("{}: {}", what, error.what()),
+                 "arguments " + args_expected + " giving at least one value");
+        }
+        for (std::size_t i = 0; i < texts.size(); ++i)
+            out.push_back(add_value(YAML::Node(texts[i]), e.key.Mark(), spec.Mark(),
+                                    fmt::format("value {} = {} of {} at {}", i, texts[i], g.name,
+                                                position(spec.Mark()))));
+        return out;
+    }
+
+    void read_grid(const Entry& grid) {
+        const std::string expected = "a map of dotted case keys to values, e.g. "
+                                     "{flow.u_inf: [10.0, 20.0]}";
+        if (!grid.value.IsMap() || grid.value.size() == 0)
+            fail(m_file,
+                 grid.value.IsMap() || grid.value.IsNull() ? grid.key.Mark() : grid.value.Mark(),
+                 grid.value.IsMap() || grid.value.IsNull()
+                     ? std::string("grid is empty")
+                     : fmt::format("grid must be a map, got {}", describe(grid.value)),
+                 expected);
+        for (const Entry& e : entries(grid.value, m_file, "grid", {})) {
+            check_key(e);
+            study::Factor factor;
+            factor.kind = study::FactorKind::grid;
+            factor.label = e.name;
+            for (const std::size_t v : read_values(e))
+                factor.levels.push_back(study::Level{{study::Setting{e.name, v}}});
+            m_lines.push_back(fmt::format("grid {}: {} values", e.name, factor.levels.size()));
+            m_design.factors.push_back(std::move(factor));
+        }
+    }
+
+    void read_zip_group(const YAML::Node& group, const YAML::Mark& at) {
+        const std::string expected =
+            "a map of dotted case keys to lists of one length, e.g. {a.b: [1, 2], c.d: [3, 4]}";
+        if (!group.IsMap() || group.size() == 0)
+            fail(m_file, group.IsMap() || group.IsNull() ? at : group.Mark(),
+                 group.IsMap() || group.IsNull()
+                     ? std::string("zip group is empty")
+                     : fmt::format("a zip group must be a map, got {}", describe(group)),
+                 expected);
+        study::Factor factor;
+        factor.kind = study::FactorKind::zip;
+        factor.label = "zip";
+        std::vector<std::string> keys;
+        std::size_t length = 0;
+        std::string first_key;
+        YAML::Mark first_mark;
+        for (const Entry& e : entries(group, m_file, "zip", {})) {
+            check_key(e);
+            const std::vector<std::size_t> values = read_values(e);
+            if (keys.empty()) {
+                length = values.size();
+                first_key = e.name;
+                first_mark = e.key.Mark();
+                factor.levels.resize(length);
+            } else if (values.size() != length) {
+                fail(m_file, e.key.Mark(),
+                     fmt::format("zip: '{}' has {} values but '{}' (at {}) has {}", e.name,
+                                 values.size(), first_key, position(first_mark), length),
+                     "the same number of values for every key of a zip group");
+            }
+            for (std::size_t i = 0; i < length; ++i)
+                factor.levels[i].settings.push_back(study::Setting{e.name, values[i]});
+            keys.push_back(e.name);
+        }
+        m_lines.push_back(fmt::format("zip {}: {} values", join(keys), length));
+        m_design.factors.push_back(std::move(factor));
+    }
+
+    void read_zip(const Entry& zip) {
+        if (zip.value.IsSequence()) {
+            if (zip.value.size() == 0)
+                fail(m_file, zip.value.Mark(), "zip is an empty list",
+                     "a zip group (a map of keys to lists) or a list of them");
+            for (const auto& group : zip.value) read_zip_group(group, group.Mark());
+            return;
+        }
+        read_zip_group(zip.value, zip.key.Mark());
+    }
+
+    void read_list(const Entry& list) {
+        const std::string expected = "a list of maps of dotted case keys to values, e.g. "
+                                     "[{flow.u_inf: 10.0, section.mu: 0.05}]";
+        if (!list.value.IsSequence() || list.value.size() == 0)
+            fail(m_file,
+                 list.value.IsSequence() || list.value.IsNull() ? list.key.Mark()
+                                                                : list.value.Mark(),
+                 list.value.IsSequence() || list.value.IsNull()
+                     ? std::string("list is empty")
+                     : fmt::format("list must be a list of cases, got {}", describe(list.value)),
+                 expected);
+        study::Factor factor;
+        factor.kind = study::FactorKind::list;
+        factor.label = "list";
+        std::set<std::string> keys;
+        for (const auto& item : list.value) {
+            if (!item.IsMap() || item.size() == 0)
+                fail(m_file, item.Mark(),
+                     item.IsMap()
+                         ? std::string("an empty case in list")
+                         : fmt::format("a case of list must be a map, got {}", describe(item)),
+                     expected);
+            study::Level level;
+            for (const Entry& e : entries(item, m_file, "a case of list", {})) {
+                if (keys.insert(e.name).second) {
+                    check_key(e);
+                } else if (!is_case_key(e.name)) {
+                    check_key(e); // reports the unknown key
+                }
+                if (!e.value.IsDefined() || e.value.IsNull())
+                    fail(m_file, e.key.Mark(), fmt::format("'{}' has no value", e.name),
+                         "a value for every key of a list case");
+                level.settings.push_back(
+                    study::Setting{e.name, add_value(e.value, e.key.Mark(), e.value.Mark(), "")});
+            }
+            factor.levels.push_back(std::move(level));
+        }
+        std::vector<std::string> key_list(keys.begin(), keys.end());
+        m_lines.push_back(
+            fmt::format("list of {} cases setting {}", factor.levels.size(), join(key_list)));
+        m_design.factors.push_back(std::move(factor));
+    }
+
+    void read_lhs(const Entry& lhs) {
+        const std::string expected = "{samples: N, seed: S, bounds: {KEY: [low, high], ...}}";
+        if (!lhs.value.IsMap())
+            fail(m_file, lhs.value.IsNull() ? lhs.key.Mark() : lhs.value.Mark(),
+                 fmt::format("lhs must be a map, got {}", describe(lhs.value)), expected);
+        const std::vector<Entry> items =
+            entries(lhs.value, m_file, "lhs", {"samples", "seed", "bounds"});
+        const Entry* samples = find(items, "samples");
+        const Entry* seed = find(items, "seed");
+        const Entry* bounds = find(items, "bounds");
+        if (samples == nullptr) fail(m_file, lhs.key.Mark(), "lhs has no 'samples'", expected);
+        if (bounds == nullptr) fail(m_file, lhs.key.Mark(), "lhs has no 'bounds'", expected);
+        const std::int64_t n = integer_value(samples->value, m_file, "lhs samples", 1);
+        if (static_cast<std::uint64_t>(n) > study::k_max_generated)
+            fail(m_file, samples->value.Mark(), fmt::format("lhs samples = {} is too many", n),
+                 fmt::format("at most {} samples", study::k_max_generated));
+        const std::uint64_t stream =
+            seed == nullptr
+                ? m_seed
+                : static_cast<std::uint64_t>(integer_value(seed->value, m_file, "lhs seed", 0));
+        if (!bounds->value.IsMap() || bounds->value.size() == 0)
+            fail(m_file,
+                 bounds->value.IsMap() || bounds->value.IsNull() ? bounds->key.Mark()
+                                                                 : bounds->value.Mark(),
+                 "lhs bounds must be a map of at least one key", "{KEY: [low, high], ...}");
+        struct Dimension {
+            std::string key;
+            double low, high;
+            YAML::Mark key_mark, origin;
+        };
+        std::vector<Dimension> dims;
+        std::vector<std::uint64_t> seeds;
+        for (const Entry& e : entries(bounds->value, m_file, "lhs bounds", {})) {
+            check_key(e);
+            if (!e.value.IsSequence() || e.value.size() != 2)
+                fail(m_file, e.value.IsNull() ? e.key.Mark() : e.value.Mark(),
+                     fmt::format("the bounds of '{}' must be [low, high], got {}", e.name,
+                                 describe(e.value)),
+                     "a list of two finite numbers, low < high");
+            const double low = real_value(e.value[0], m_file, "lower bound of " + e.name);
+            const double high = real_value(e.value[1], m_file, "upper bound of " + e.name);
+            if (!(low < high))
+                fail(m_file, e.value.Mark(),
+                     fmt::format("the bounds of '{}' are not increasing: [{}, {}]", e.name,
+                                 e.value[0].Scalar(), e.value[1].Scalar()),
+                     "low < high");
+            dims.push_back({e.name, low, high, e.key.Mark(), e.value.Mark()});
+            seeds.push_back(study::lhs_stream_seed(stream, e.name));
+        }
+        const std::vector<std::vector<double>> unit =
+            study::latin_hypercube(static_cast<std::size_t>(n), seeds);
+        study::Factor factor;
+        factor.kind = study::FactorKind::lhs;
+        factor.label = "lhs";
+        std::vector<std::string> keys;
+        for (const Dimension& d : dims) keys.push_back(d.key);
+        for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i) {
+            study::Level level;
+            for (std::size_t d = 0; d < dims.size(); ++d) {
+                const double value = dims[d].low + (dims[d].high - dims[d].low) * unit[d][i];
+                const std::string text = format_real(value);
+                level.settings.push_back(study::Setting{
+                    dims[d].key, add_value(YAML::Node(text), dims[d].key_mark, dims[d].origin,
+                                           fmt::format("lhs sample {} = {} in the bounds at {}", i,
+                                                       text, position(dims[d].origin)))});
+            }
+            factor.levels.push_back(std::move(level));
+        }
+        m_lines.push_back(fmt::format("lhs {}: {} samples (seed {})", join(keys), n, stream));
+        m_design.factors.push_back(std::move(factor));
+    }
+
+    std::string m_file;
+    std::uint64_t m_seed;
+    study::Design m_design;
+    std::vector<ValueRef> m_values;
+    std::map<std::string, YAML::Mark> m_swept_at;
+    std::vector<std::string> m_order;
+    std::vector<std::string> m_lines;
+};
+
+std::string indent(const std::string& text, std::size_t by) {
+    std::string out;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);)
+        out += (line.empty() ? "" : std::string(by, ' ') + line) + "\n";
+    return out;
+}
+
+std::string emit(const YAML::Node& node) {
+    YAML::Emitter out;
+    out << node;
+    return out.c_str();
+}
+
+std::string settings_text(const std::vector<study::Setting>& settings,
+                          const std::vector<ValueRef>& values) {
+    std::string out;
+    for (const study::Setting& s : settings) {
+        if (!out.empty()) out += ", ";
+        out += s.key + " = " + value_text(values[s.value].node);
+    }
+    return out;
+}
+
+} // namespace
+
+Study parse_study_text(const std::string& text, const std::string& filename) {
+    std::vector<YAML::Node> documents;
+    try {
+        documents = YAML::LoadAll(text);
+    } catch (const YAML::Exception& e) {
+        fail(filename, e.mark, "invalid YAML: " + e.msg, "well-formed YAML");
+    }
+    if (documents.size() > 1)
+        fail(filename, documents[1].Mark(), "a second YAML document ('---') in the study file",
+             "one study per file");
+    const std::string top_expected = "a map with the keys study (optional), base, sweep";
+    if (documents.empty() || documents.front().IsNull())
+        throw InputError(filename, 0, 0, "the study file is empty", top_expected);
+    const YAML::Node root = documents.front();
+    if (!root.IsMap())
+        fail(filename, root.Mark(), fmt::format("the study must be a map, got {}", describe(root)),
+             top_expected);
+
+    const std::vector<Entry> top =
+        entries(root, filename, "the study file", {"study", "base", "sweep"});
+    Study study;
+    study.file = filename;
+    study.name = std::filesystem::path(filename).stem().string();
+
+    if (const Entry* meta = find(top, "study"); meta != nullptr && !meta->value.IsNull()) {
+        if (!meta->value.IsMap())
+            fail(filename, meta->value.Mark(),
+                 fmt::format("study must be a map, got {}", describe(meta->value)),
+                 "{name: TEXT, seed: INTEGER, description: TEXT}");
+        for (const Entry& e :
+             entries(meta->value, filename, "study", {"name", "seed", "description"})) {
+            if (e.name == "name") {
+                study.name = string_value(e.value, filename, "study.name");
+                if (study.name.empty() || study.name.find_first_of("/\\\n") != std::string::npos)
+                    fail(filename, e.value.Mark(),
+                         fmt::format("study.name '{}' is empty or has a '/', '\\' or newline",
+                                     study.name),
+                         "a non-empty one-line name");
+            }
+            if (e.name == "seed")
+                study.seed =
+                    static_cast<std::uint64_t>(integer_value(e.value, filename, "study.seed", 0));
+            if (e.name == "description")
+                study.description = string_value(e.value, filename, "study.description");
+        }
+    }
+    const Entry* base_entry = find(top, "base");
+    if (base_entry != nullptr && !base_entry->value.IsNull() && !base_entry->value.IsMap())
+        fail(filename, base_entry->value.Mark(),
+             fmt::format("base must be a case (a map), got {}", describe(base_entry->value)),
+             "a map with the keys of a case file");
+    const Entry* sweep_entry = find(top, "sweep");
+    if (sweep_entry == nullptr)
+        fail(filename, root.Mark(), "the study has no sweep",
+             "a 'sweep:' map with at least one of grid, zip, list, lhs");
+
+    SweepReader reader(filename, study.seed);
+    reader.read(sweep_entry->key, sweep_entry->value);
+    const study::Design& design = reader.design();
+    const std::vector<ValueRef>& values = reader.values();
+    std::size_t count = 0;
+    try {
+        count = study::case_count(design);
+    } catch (const std::exception& e) {
+        fail(filename, sweep_entry->key.Mark(), e.what(),
+             fmt::format("at most {} cases", study::k_max_cases));
+    }
+
+    study.swept_keys = reader.swept_keys();
+    study.factors = reader.factor_lines();
+    study.cases.reserve(count);
+    std::unordered_map<std::string, std::size_t> by_id;
+    for (std::size_t k = 0; k < count; ++k) {
+        const std::vector<study::Setting> settings = study::case_settings(design, k);
+        // A fresh tree per case (YAML::Clone would reset the positions), so that each case
+        // sees only its own overrides and every error points into the file.
+        const YAML::Node fresh_root = YAML::Load(text);
+        YAML::Node base = fresh_root["base"];
+        if (!base.IsDefined()) base = YAML::Node();
+        for (const study::Setting& s : settings) {
+            try {
+                apply_override(base, s.key, values[s.value].node);
+            } catch (const std::invalid_argument& e) {
+                fail(filename, values[s.value].key_mark, e.what(),
+                     "base to have maps where the swept key's groups are");
+            }
+        }
+        StudyCase c;
+        c.index = k;
+        try {
+            c.spec = parse_case(base, filename);
+        } catch (const InputError& e) {
+            const std::string where =
+                fmt::format(" (in case #{} of the sweep: {})", k, settings_text(settings, values));
+            if (e.line() == 0) { // a generated value: point at its generator
+                const ValueRef* culprit = nullptr;
+                for (const study::Setting& s : settings)
+                    if (!values[s.value].generated.empty() &&
+                        e.problem().find(s.key) != std::string::npos)
+                        culprit = &values[s.value];
+                for (const study::Setting& s : settings)
+                    if (culprit == nullptr && !values[s.value].generated.empty())
+                        culprit = &values[s.value];
+                if (culprit != nullptr) {
+                    const YAML::Mark& m = culprit->origin;
+                    throw InputError(
+                        filename, m.is_null() ? 0 : m.line + 1, m.is_null() ? 0 : m.column + 1,
+                        e.problem() + " (" + culprit->generated + ")" + where, e.expected());
+                }
+            }
+            throw InputError(e.file(), e.line(), e.column(), e.problem() + where, e.expected());
+        }
+        const Parameters parameters = canonical_parameters(c.spec);
+        c.id = study::case_hash(parameters);
+        if (const auto [first, inserted] = by_id.emplace(c.id, k); !inserted) {
+            const StudyCase& other = study.cases[first->second];
+            const bool same = study::canonical_text(canonical_parameters(other.spec)) ==
+                              study::canonical_text(parameters);
+            fail(filename, sweep_entry->key.Mark(),
+                 same ? fmt::format("cases #{} and #{} of the sweep are the same case (id {}): "
+                                    "#{} sets {}",
+                                    first->second, k, c.id, k, settings_text(settings, values))
+                      : fmt::format("cases #{} and #{} have different parameters but the same "
+                                    "hash {} (an FNV-1a collision)",
+                                    first->second, k, c.id),
+                 "every case of a study to differ in a key that defines it");
+        }
+        const Parameters all = flatten(c.spec);
+        for (const std::string& key : study.swept_keys)
+            for (const auto& [name, value] : all)
+                if (name == key) c.swept.push_back(value);
+        study.cases.push_back(std::move(c));
+    }
+
+    // The resolved study: the base in full when it is a valid case by itself.
+    std::string base_text;
+    const YAML::Node written_base =
+        base_entry != nullptr ? base_entry->value : YAML::Node(YAML::NodeType::Null);
+    try {
+        base_text = to_yaml(parse_case(written_base, filename));
+    } catch (const InputError&) {
+        base_text = emit(written_base) + "\n";
+    }
+    YAML::Emitter meta;
+    meta << YAML::BeginMap << YAML::Key << "name" << YAML::Value << study.name << YAML::Key
+         << "seed" << YAML::Value << study.seed;
+    if (!study.description.empty())
+        meta << YAML::Key << "description" << YAML::Value << study.description;
+    meta << YAML::EndMap;
+    study.resolved_yaml =
+        fmt::format("# Resolved study, written by wakesweep {} from {}: {} cases.\n"
+                    "# A study file itself: running it gives the same cases and ids. The base "
+                    "has\n# every key; the sweep is as given.\n",
+                    library_version(), filename, count) +
+        "study:\n" + indent(meta.c_str(), 2) + "base:\n" + indent(base_text, 2) + "sweep:\n" +
+        indent(emit(sweep_entry->value), 2);
+    return study;
+}
+
+Study load_study(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in)
+        throw InputError(path, 0, 0,
+                         fmt::format("cannot open the study file ({})", std::strerror(errno)),
+                         "a readable YAML study file");
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (in.bad())
+        throw InputError(path, 0, 0, "cannot read the study file", "a readable YAML study file");
+    return parse_study_text(text.str(), path);
+}
+
+} // namespace wakesweep::io
