@@ -15,6 +15,10 @@ target_link_libraries(wakesweep
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE yaml-cpp fmt::fmt HDF5::HDF5 hdf5::hdf5_hl wakesweep_warnings wakesweep_sanitize)
 target_compile_definitions(wakesweep PRIVATE WAKESWEEP_VERSION="${PROJECT_VERSION}")
+if(NOT WAKESWEEP_AVX512)
+  # The vortex-sum kernel then has AVX2 and baseline clones only (no AVX-512 code emitted).
+  target_compile_definitions(wakesweep PRIVATE WAKESWEEP_NO_AVX512=1)
+endif()
 
 if(WAKESWEEP_HAVE_MPI AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/study/mpi_farm.cpp)
   target_sources(wakesweep PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/study/mpi_farm.cpp)

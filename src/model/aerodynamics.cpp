@@ -173,13 +173,12 @@ void WakeEvaluator::finish(const FlowParams& flow, const PlateKinematics& kin, c
     const PointsView targets{m_zr.data() + t0, m_zi.data() + t0, n - t0};
     const PointsView sources{m_src_r.data(), m_src_i.data(), 2 * n};
     const PointsView images{m_img_r.data(), m_img_i.data(), n};
-    if (in.use_reference_kernel) {
-        cauchy_sum_reference(targets, sources, m_src_g.data(), m_kr.data() + t0, m_ki.data() + t0);
-        cauchy_sum_reference(images, vortices, in.gamma, m_tr.data(), m_ti.data());
-    } else {
-        cauchy_sum(targets, sources, m_src_g.data(), m_kr.data() + t0, m_ki.data() + t0, in.kernel);
-        cauchy_sum(images, vortices, in.gamma, m_tr.data(), m_ti.data(), in.kernel);
-    }
+    // One dispatch for both sums (direct, reference, fmm or auto; vortex_sums.hpp).
+    KernelOptions kernel = in.kernel;
+    if (in.use_reference_kernel) kernel.kind = KernelKind::reference;
+    if (kernel.fmm_workspace == nullptr) kernel.fmm_workspace = &m_fmm;
+    vortex_sum(targets, sources, m_src_g.data(), m_kr.data() + t0, m_ki.data() + t0, kernel);
+    vortex_sum(images, vortices, in.gamma, m_tr.data(), m_ti.data(), kernel);
     const cplx u_free = flow.u_inf * std::polar(1.0, flow.beta);
     if (t0 > 0)
         for (std::size_t j = 0; j < t0; ++j) m_lx[j] = u_free.real(), m_lz[j] = u_free.imag();

@@ -85,6 +85,8 @@ Simulation::Simulation(const CaseSpec& spec) : m_spec(spec) {
     m_input.vortex_core = spec.solver.vortex_core;
     m_input.use_reference_kernel = spec.solver.kernel == KernelKind::reference;
     m_input.kernel.threads = spec.solver.threads;
+    m_input.kernel.kind = spec.solver.kernel;
+    m_input.kernel.fmm_tolerance = spec.solver.fmm_tolerance;
     m_input.fixed_zeta = &m_zeta_star;
 }
 

@@ -1,5 +1,7 @@
 #include "wakesweep/model/vortex_sums.hpp"
 
+#include "wakesweep/model/fmm.hpp"
+
 #include <algorithm>
 #include <omp.h>
 
@@ -25,23 +27,34 @@ void cauchy_sum_reference(PointsView targets, PointsView sources, const double* 
 
 namespace {
 
-// Sources are streamed in blocks that stay in L1 while a group of targets is summed over
-// them; kTargets targets share every source load (register blocking).
-constexpr std::size_t kSourceBlock = 1024;
-constexpr std::size_t kTargets = 4;
+// Sources are streamed in blocks that stay in L1 (3 x 8 KiB) while a tile of targets is summed
+// over them, k_group targets sharing every source load (register blocking). Without the tile a
+// target group would fetch all sources from L3 or memory: at N >= 1e5 (4.8 MB of sources) the
+// sum then fell by 10-20 % on the development machine, more on two cores sharing L3 bandwidth.
+// The divider bounds the loop (one division per pair): with four targets the FMA ports and the
+// divider are nearly balanced (docs/performance.md).
+constexpr std::size_t k_source_block = 1024;
+constexpr std::size_t k_group = 4;
+constexpr std::size_t k_tile_max = 256;
 
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(WAKESWEEP_NO_CLONES)
+#if defined(WAKESWEEP_NO_AVX512)
+#define WAKESWEEP_KERNEL_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
 #define WAKESWEEP_KERNEL_CLONES                                                                    \
     __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#endif
+#define WAKESWEEP_INLINE inline __attribute__((always_inline))
 #else
 #define WAKESWEEP_KERNEL_CLONES
+#define WAKESWEEP_INLINE inline
 #endif
 
-// Sum over sources [j0, j1) for targets [i0, i0 + kTargets), accumulating into acc.
-WAKESWEEP_KERNEL_CLONES
-void block_group(const double* __restrict tr, const double* __restrict ti,
-                 const double* __restrict sr, const double* __restrict si,
-                 const double* __restrict g, std::size_t ns, double* __restrict acc) {
+// Sum over sources [0, ns) for the k_group targets at tr, ti, added to acc_re, acc_im.
+WAKESWEEP_INLINE void block_group(const double* __restrict tr, const double* __restrict ti,
+                                  const double* __restrict sr, const double* __restrict si,
+                                  const double* __restrict g, std::size_t ns,
+                                  double* __restrict acc_re, double* __restrict acc_im) {
     double ar0 = 0, ai0 = 0, ar1 = 0, ai1 = 0, ar2 = 0, ai2 = 0, ar3 = 0, ai3 = 0;
     const double t0r = tr[0], t0i = ti[0], t1r = tr[1], t1i = ti[1];
     const double t2r = tr[2], t2i = ti[2], t3r = tr[3], t3i = ti[3];
@@ -65,13 +78,14 @@ void block_group(const double* __restrict tr, const double* __restrict ti,
         ar3 += q * dr;
         ai3 -= q * di;
     }
-    acc[0] += ar0, acc[1] += ai0, acc[2] += ar1, acc[3] += ai1;
-    acc[4] += ar2, acc[5] += ai2, acc[6] += ar3, acc[7] += ai3;
+    acc_re[0] += ar0, acc_im[0] += ai0, acc_re[1] += ar1, acc_im[1] += ai1;
+    acc_re[2] += ar2, acc_im[2] += ai2, acc_re[3] += ar3, acc_im[3] += ai3;
 }
 
-WAKESWEEP_KERNEL_CLONES
-void block_single(double tr, double ti, const double* __restrict sr, const double* __restrict si,
-                  const double* __restrict g, std::size_t ns, double* __restrict acc) {
+WAKESWEEP_INLINE void block_single(double tr, double ti, const double* __restrict sr,
+                                   const double* __restrict si, const double* __restrict g,
+                                   std::size_t ns, double* __restrict acc_re,
+                                   double* __restrict acc_im) {
     double ar = 0, ai = 0;
 #pragma omp simd reduction(+ : ar, ai)
     for (std::size_t j = 0; j < ns; ++j) {
@@ -80,13 +94,33 @@ void block_single(double tr, double ti, const double* __restrict sr, const doubl
         ar += q * dr;
         ai -= q * di;
     }
-    acc[0] += ar, acc[1] += ai;
+    *acc_re += ar, *acc_im += ai;
+}
+
+// A tile of nt targets against all sources, block by block. Each target sees the blocks in
+// source order and, inside a block, the same SIMD reduction whatever tile it sits in (tiles
+// start at multiples of k_group): the sums do not depend on the tiling or the thread count.
+WAKESWEEP_KERNEL_CLONES
+void tile_sum(const double* tr, const double* ti, std::size_t nt, const double* sr,
+              const double* si, const double* g, std::size_t ns, double* acc_re, double* acc_im) {
+    const std::size_t groups = nt / k_group;
+    for (std::size_t j0 = 0; j0 < ns; j0 += k_source_block) {
+        const std::size_t nb = std::min(k_source_block, ns - j0);
+        for (std::size_t k = 0; k < groups; ++k) {
+            const std::size_t i = k * k_group;
+            block_group(tr + i, ti + i, sr + j0, si + j0, g + j0, nb, acc_re + i, acc_im + i);
+        }
+        for (std::size_t i = groups * k_group; i < nt; ++i)
+            block_single(tr[i], ti[i], sr + j0, si + j0, g + j0, nb, acc_re + i, acc_im + i);
+    }
 }
 
 int isa_probe() {
-#if defined(__GNUC__) && defined(__x86_64__)
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__) && !defined(WAKESWEEP_NO_CLONES)
     // The same tests the target_clones resolver makes.
+#if !defined(WAKESWEEP_NO_AVX512)
     if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq")) return 2;
+#endif
     if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return 1;
 #endif
     return 0;
@@ -105,43 +139,74 @@ const char* cauchy_sum_isa() {
     }
 }
 
+void cauchy_sum_accumulate(PointsView targets, PointsView sources, const double* gamma,
+                           double* acc_re, double* acc_im) {
+    if (targets.n == 0 || sources.n == 0) return;
+    tile_sum(targets.re, targets.im, targets.n, sources.re, sources.im, gamma, sources.n, acc_re,
+             acc_im);
+}
+
 void cauchy_sum(PointsView targets, PointsView sources, const double* gamma, double* out_re,
                 double* out_im, const KernelOptions& options) {
     const std::size_t nt = targets.n, ns = sources.n;
     if (nt == 0) return;
-    const std::size_t groups = nt / kTargets;
     const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
     // A parallel region costs microseconds (more when the cores are shared with other cases):
-    // below ~4e6 pairs (about 1.5 ms of work) one thread is faster.
+    // below ~4e6 pairs (about 1 ms of work) one thread is faster.
     const bool parallel = threads > 1 && nt * ns > 4000000;
-    // Each target group is owned by one thread and visits the source blocks in the same
-    // order whatever the thread count: the sums are bit-identical for any schedule.
-#pragma omp parallel for schedule(static) num_threads(threads) if (parallel)
-    for (std::size_t gi = 0; gi < groups + (nt % kTargets); ++gi) {
-        if (gi < groups) {
-            const std::size_t i0 = gi * kTargets;
-            double acc[2 * kTargets] = {0, 0, 0, 0, 0, 0, 0, 0};
-            for (std::size_t j0 = 0; j0 < ns; j0 += kSourceBlock) {
-                const std::size_t nb = std::min(kSourceBlock, ns - j0);
-                block_group(targets.re + i0, targets.im + i0, sources.re + j0, sources.im + j0,
-                            gamma + j0, nb, acc);
-            }
-            for (std::size_t k = 0; k < kTargets; ++k) {
-                out_re[i0 + k] = acc[2 * k];
-                out_im[i0 + k] = acc[2 * k + 1];
-            }
-        } else {
-            const std::size_t i = groups * kTargets + (gi - groups);
-            double acc[2] = {0, 0};
-            for (std::size_t j0 = 0; j0 < ns; j0 += kSourceBlock) {
-                const std::size_t nb = std::min(kSourceBlock, ns - j0);
-                block_single(targets.re[i], targets.im[i], sources.re + j0, sources.im + j0,
-                             gamma + j0, nb, acc);
-            }
-            out_re[i] = acc[0];
-            out_im[i] = acc[1];
-        }
+    // Tiles are multiples of k_group; smaller ones when there are few targets, so that every
+    // thread gets several. The tile size changes nothing in the results (see tile_sum).
+    const std::size_t want =
+        (nt + 4 * static_cast<std::size_t>(threads) - 1) / (4 * static_cast<std::size_t>(threads));
+    const std::size_t tile =
+        std::clamp((want + k_group - 1) / k_group * k_group, k_group, k_tile_max);
+    const std::size_t tiles = (nt + tile - 1) / tile;
+    // Dynamic: on cores shared with other work a descheduled thread then holds one tile, not
+    // half of them.
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads) if (parallel)
+    for (std::size_t t = 0; t < tiles; ++t) {
+        double acc_re[k_tile_max], acc_im[k_tile_max];
+        const std::size_t i0 = t * tile, n = std::min(tile, nt - i0);
+        std::fill_n(acc_re, n, 0.0);
+        std::fill_n(acc_im, n, 0.0);
+        tile_sum(targets.re + i0, targets.im + i0, n, sources.re, sources.im, gamma, ns, acc_re,
+                 acc_im);
+        std::copy_n(acc_re, n, out_re + i0);
+        std::copy_n(acc_im, n, out_im + i0);
     }
+}
+
+bool fmm_preferred(std::size_t n_targets, std::size_t n_sources) {
+    // Direct: n_t n_s / 6.3e9 s on a core; FMM: about c (n_t + n_s) s. The FMM wins when the
+    // harmonic-mean-like size n_t n_s / (n_t + n_s) passes the measured crossover; both costs
+    // scale alike with threads, so the rule does not depend on them (docs/performance.md).
+    constexpr double k_crossover = 6000.0;
+    const double nt = static_cast<double>(n_targets), ns = static_cast<double>(n_sources);
+    if (n_targets == 0 || n_sources == 0) return false;
+    return nt * ns / (nt + ns) >= k_crossover;
+}
+
+void vortex_sum(PointsView targets, PointsView sources, const double* gamma, double* out_re,
+                double* out_im, const KernelOptions& options) {
+    KernelKind kind = options.kind;
+    if (kind == KernelKind::automatic)
+        kind = fmm_preferred(targets.n, sources.n) ? KernelKind::fmm : KernelKind::direct;
+    switch (kind) {
+    case KernelKind::reference:
+        cauchy_sum_reference(targets, sources, gamma, out_re, out_im);
+        return;
+    case KernelKind::fmm: {
+        FmmOptions fo;
+        fo.tolerance = options.fmm_tolerance;
+        fo.threads = options.threads;
+        fmm_cauchy_sum(targets, sources, gamma, out_re, out_im, fo, options.fmm_workspace);
+        return;
+    }
+    case KernelKind::direct:
+    case KernelKind::automatic:
+        break;
+    }
+    cauchy_sum(targets, sources, gamma, out_re, out_im, options);
 }
 
 } // namespace wakesweep::model

@@ -13,6 +13,7 @@
 //   l/4.
 
 #include "wakesweep/model/conformal_map.hpp"
+#include "wakesweep/model/fmm.hpp"
 #include "wakesweep/model/vortex_sums.hpp"
 
 #include <cstddef>
@@ -193,6 +194,7 @@ class WakeEvaluator {
     std::vector<double> m_zdr, m_zdi;              // zeta rates
     WakeCoefficients m_coef;
     const double* m_gamma = nullptr;
+    FmmWorkspace m_fmm; // buffers of the fmm kernel, reused from call to call
 };
 
 } // namespace wakesweep::model

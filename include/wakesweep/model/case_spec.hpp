@@ -13,7 +13,10 @@ enum class WakeModel { free, flat };
 // stage_kutta: Kutta condition at every Runge-Kutta stage, nascent strength varying inside the
 // step (default). fixed_position: the paper's scheme, strengths frozen inside a step.
 enum class SheddingScheme { stage_kutta, fixed_position };
-enum class KernelKind { direct, reference };
+// Evaluation of the wake's Cauchy sums: direct (O(N^2) SIMD sum), reference (plain loop, for
+// tests), fmm (fast multipole method, error bounded by fmm_tolerance), automatic (YAML `auto`,
+// a C++ keyword: fmm above the measured crossover in N, direct below).
+enum class KernelKind { direct, reference, fmm, automatic };
 
 struct DampingSpec {
     double x = 0.0;     // structural damping ratio of lag [-]
@@ -98,6 +101,7 @@ struct SolverSpec {
     std::optional<double> shed_offset;
     DivergenceSpec divergence;
     KernelKind kernel = KernelKind::direct;
+    double fmm_tolerance = 1.0e-10; // FMM error bound per target, relative to sum |terms| [-]
     int threads = 0; // OpenMP threads of the vortex kernel in this case; 0 = inherit
 };
 

@@ -9,9 +9,15 @@
 // coefficients b-+ (targets -+R, Eq. 23) and the inner sums of c-+ and d (targets the image
 // points R^2 / conj(zeta_j), Eq. 23).
 //
+// Three evaluations of the same sum: the plain reference loop (tests), the direct sum
+// (cache-tiled, register-blocked, vectorised, OpenMP) and the fast multipole method of
+// fmm.hpp; vortex_sum() dispatches between them by KernelOptions::kind.
+//
 // Results do not depend on the number of threads: each target is summed by one thread in a
 // fixed order (and a fixed SIMD lane split), so a case is bit-identical however it is
-// scheduled.
+// scheduled. This holds for the direct sum and for the FMM alike.
+
+#include "wakesweep/model/case_spec.hpp"
 
 #include <cstddef>
 
@@ -23,20 +29,41 @@ struct PointsView {
     std::size_t n = 0;
 };
 
+class FmmWorkspace;
+
 struct KernelOptions {
-    int threads = 0; // OpenMP threads for this call; 0 = the current OpenMP default
+    int threads = 0;                       // OpenMP threads for this call; 0 = the OpenMP default
+    KernelKind kind = KernelKind::direct;  // evaluation used by vortex_sum()
+    double fmm_tolerance = 1.0e-10;        // FMM error bound relative to sum_j |terms| [-]
+    FmmWorkspace* fmm_workspace = nullptr; // reused FMM buffers (may be null: allocated per call)
 };
 
-// Plain double loop, kept as the reference the fast version is tested against.
+// Plain double loop, kept as the reference the fast versions are tested against.
 void cauchy_sum_reference(PointsView targets, PointsView sources, const double* gamma,
                           double* out_re, double* out_im);
 
-// Cache-blocked, register-blocked, OpenMP-parallel and vectorised version (runtime
-// dispatch to an AVX-512 or AVX2 clone where the processor has it).
+// Direct sum: targets in tiles of up to 256 that each stream the sources in blocks of 1024
+// (24 KiB, L1-resident while the tile's targets are summed over them), four targets sharing
+// every source load; OpenMP over tiles; runtime dispatch to an AVX-512 or AVX2 clone where
+// the processor has it (GCC on x86-64; other compilers and processors get the portable loop).
 void cauchy_sum(PointsView targets, PointsView sources, const double* gamma, double* out_re,
                 double* out_im, const KernelOptions& options = {});
 
-// Name of the instruction set the fast kernel dispatches to on this processor.
+// Serial building block of the direct sum (the FMM's near field): adds the sum over `sources`
+// to acc_re/acc_im, which the caller has initialised.
+void cauchy_sum_accumulate(PointsView targets, PointsView sources, const double* gamma,
+                           double* acc_re, double* acc_im);
+
+// The dispatch every model sum goes through: reference, direct, fmm, or automatic (the FMM
+// when fmm_preferred(targets.n, sources.n), else the direct sum).
+void vortex_sum(PointsView targets, PointsView sources, const double* gamma, double* out_re,
+                double* out_im, const KernelOptions& options = {});
+
+// The `auto` rule: the crossover measured on the development machine (docs/performance.md).
+// It depends on the sizes only, never on threads or timing, so a case is reproducible.
+bool fmm_preferred(std::size_t n_targets, std::size_t n_sources);
+
+// Name of the instruction set the direct sum dispatches to on this processor.
 const char* cauchy_sum_isa();
 
 } // namespace wakesweep::model
