@@ -44,7 +44,8 @@ constexpr Bound k_non_negative{Bound::Kind::at_least, 0.0};
 constexpr std::array<std::string_view, 2> k_motion_type_names{"prescribed", "aeroelastic"};
 constexpr std::array<std::string_view, 2> k_wake_names{"free", "flat"};
 constexpr std::array<std::string_view, 2> k_shedding_names{"stage_kutta", "fixed_position"};
-constexpr std::array<std::string_view, 2> k_kernel_names{"direct", "reference"};
+// KernelKind::automatic is spelt `auto` (a C++ keyword).
+constexpr std::array<std::string_view, 4> k_kernel_names{"direct", "reference", "fmm", "auto"};
 // motion.free entries, in canonical order.
 constexpr std::array<std::string_view, 3> k_dof_names{"x", "z", "alpha"};
 
@@ -109,6 +110,7 @@ void visit_schema(CaseSpec& c, V& v) {
     v.real("solver.divergence.max_alpha_deg", n.divergence.max_alpha_deg, k_positive);
     v.real("solver.divergence.max_H", n.divergence.max_H, k_positive);
     v.choice("solver.kernel", n.kernel, k_kernel_names);
+    v.real("solver.fmm_tolerance", n.fmm_tolerance, k_positive);
     v.integer("solver.threads", n.threads, 0);
 
     v.integer("output.history_every", c.output.history_every, 1);

@@ -96,6 +96,7 @@ void check_same(const CaseSpec& a, const CaseSpec& b) {
                "solver.divergence.max_alpha_deg");
     check_same(a.solver.divergence.max_H, b.solver.divergence.max_H, "solver.divergence.max_H");
     CHECK(a.solver.kernel == b.solver.kernel);
+    check_same(a.solver.fmm_tolerance, b.solver.fmm_tolerance, "solver.fmm_tolerance");
     CHECK(a.solver.threads == b.solver.threads);
     CHECK(a.output.history_every == b.output.history_every);
     CHECK(a.output.wake_every == b.output.wake_every);
@@ -130,6 +131,7 @@ CaseSpec full_case() {
     c.solver.shed_offset = 0.05;
     c.solver.divergence = {45.0, 2.5};
     c.solver.kernel = model::KernelKind::reference;
+    c.solver.fmm_tolerance = 1.0e-8;
     c.solver.threads = 2;
     c.output.history_every = 5;
     c.output.wake_every = 0;
@@ -196,6 +198,8 @@ TEST_CASE("scalar syntax accepted for numbers, names and lists", "[io][config]")
     // Enum values may be quoted: a name is a string either way.
     CHECK(parse("solver: {wake: \"flat\"}").solver.wake == model::WakeModel::flat);
     CHECK(parse("solver: {kernel: reference}").solver.kernel == model::KernelKind::reference);
+    CHECK(parse("solver: {kernel: fmm}").solver.kernel == model::KernelKind::fmm);
+    CHECK(parse("solver: {kernel: auto}").solver.kernel == model::KernelKind::automatic);
     CHECK(parse("solver: {shedding: fixed_position}").solver.shedding ==
           model::SheddingScheme::fixed_position);
     CHECK(parse("motion: {type: aeroelastic}").motion.type == model::MotionType::aeroelastic);
@@ -266,6 +270,7 @@ TEST_CASE("to_yaml of the default case is the canonical text", "[io][config]") {
                                  "    max_alpha_deg: 60.0\n"
                                  "    max_H: 10.0\n"
                                  "  kernel: direct\n"
+                                 "  fmm_tolerance: 1.0e-10\n"
                                  "  threads: 0\n"
                                  "output:\n"
                                  "  history_every: 1\n"
@@ -313,8 +318,8 @@ TEST_CASE("parse_case(to_yaml(s)) reproduces s bit for bit", "[io][config]") {
 TEST_CASE("flatten, canonical_parameters and the key list agree with the schema", "[io][config]") {
     const io::Parameters flat = io::flatten(full_case());
     const std::vector<std::string>& keys = io::case_keys();
-    // 12 section + 3 flow + 15 motion + 10 solver + 2 output keys (the schema in config.hpp).
-    REQUIRE(keys.size() == 42);
+    // 12 section + 3 flow + 15 motion + 11 solver + 2 output keys (the schema in config.hpp).
+    REQUIRE(keys.size() == 43);
     REQUIRE(flat.size() == keys.size());
     for (std::size_t i = 0; i < keys.size(); ++i) CHECK(flat[i].first == keys[i]);
     CHECK(flat.front() == std::pair<std::string, std::string>{"section.chord", "0.5"});

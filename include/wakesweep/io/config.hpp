@@ -9,9 +9,10 @@
 //   motion:  type free initial.{Hx Hz alpha_deg Hx_dot Hz_dot alpha_dot_deg Gamma_b}
 //            pitch.{amplitude_deg frequency_hz phase_deg} plunge.{amplitude frequency_hz phase_deg}
 //   solver:  dt t_end wake vortex_core shedding shed_offset divergence.{max_alpha_deg max_H}
-//            kernel threads
+//            kernel fmm_tolerance threads
 //   output:  history_every wake_every
-// Enum values are the C++ enumerator names. motion.free is a list of distinct entries of
+// Enum values are the C++ enumerator names (solver.kernel: direct reference fmm auto, where
+// auto is KernelKind::automatic). motion.free is a list of distinct entries of
 // x, z, alpha (in any order; [] = nothing moves). The optional keys (section.equilibrium.*,
 // solver.shed_offset) accept `null` (or no value) meaning "not set"; to_yaml and flatten write
 // an unset optional as `null`, so every key always appears in canonical output.

@@ -25,6 +25,7 @@ solver:
     max_alpha_deg: 45
     max_H: 2.5
   kernel: reference
+  fmm_tolerance: 1.0e-8
   threads: 2
 motion:
   type: aeroelastic
