@@ -147,3 +147,16 @@ def test_scatter(tmp_path):
     assert len(fig.axes) == 2  # with a colour bar
     with pytest.raises(KeyError):
         ws.plot_scatter(df, "flow.u_inf", "nope")
+
+
+def test_legend_keys():
+    from wakesweep.plots import legend_keys
+
+    base = {"section.equilibrium.alpha_deg": 5.0, "flow.u_inf": 10.0,
+            "motion.initial.alpha_deg": 5.0, "solver.wake": "free", "output.wake_every": 100.0}
+    other = dict(base, **{"section.equilibrium.alpha_deg": 10.0, "motion.initial.alpha_deg": 10.0,
+                          "solver.wake": "flat", "output.wake_every": 50.0})
+    # alpha_e equals alpha0 in both cases: only alpha0 (a headline key, listed first) stays;
+    # the wake model differs and is kept; output settings never label a line
+    assert legend_keys([base, other]) == ["motion.initial.alpha_deg", "solver.wake"]
+    assert legend_keys([base]) == []

@@ -61,9 +61,21 @@ def varying_keys(params_list) -> list:
     return keys
 
 
+def legend_keys(params_list) -> list:
+    """The varying keys worth a legend: the paper's headline keys first, and a key left out
+    when it equals one already kept in every case (e.g. α_e set to α0)."""
+    keys = varying_keys(params_list)
+    keys.sort(key=lambda k: _HEADLINE_KEYS.index(k) if k in _HEADLINE_KEYS else len(_HEADLINE_KEYS))
+    kept = []
+    for k in keys:
+        if not any(all(p.get(k) == p.get(j) for p in params_list) for j in kept):
+            kept.append(k)
+    return kept
+
+
 def _legend_labels(cases, label_by):
     params = [case_params(c) for c in cases]
-    keys = varying_keys(params) if label_by is None else (
+    keys = legend_keys(params) if label_by is None else (
         [label_by] if isinstance(label_by, str) else list(label_by))
     if keys:
         out = [", ".join(labels.param_text(k, p.get(k)) for k in keys) for p in params]
@@ -71,7 +83,7 @@ def _legend_labels(cases, label_by):
         out = [_case_name(c) for c in cases]
     if len(set(out)) < len(out):  # still ambiguous: add the file name
         out = [f"{lab} ({_case_name(c)})" for lab, c in zip(out, cases)]
-    return out, headline(params[0], exclude=keys)
+    return out, headline(params[0], exclude=set(keys) | set(varying_keys(params)))
 
 
 def headline(params, exclude=()) -> str:
@@ -107,7 +119,9 @@ def plot_histories(cases, variables=("Hz", "alpha"), label_by=None, relative=Fal
     if isinstance(variables, str):
         variables = [v for v in variables.split(",") if v]
     names, auto_title = _legend_labels(cases, label_by)
-    fig = Figure(figsize=(7.0, 2.6 * len(variables) + 0.6), layout="constrained")
+    longest = max(len(n) for n in names) if len(cases) > 1 else 0
+    fig = Figure(figsize=(min(6.5 + 0.065 * longest, 13.0), 2.6 * len(variables) + 0.6),
+                 layout="constrained")
     axes = fig.subplots(len(variables), 1, sharex=True, squeeze=False)[:, 0]
     for ax, var in zip(axes, variables):
         for case, name in zip(cases, names):
