@@ -134,6 +134,6 @@ def test_report_with_an_index_and_a_flutter_boundary(aeroelastic_cases, tmp_path
     assert cli.main(["report", str(study), "-q"]) == 0
     figs = sorted(p.name for p in (study / "figures").glob("*.png"))
     assert figs == ["flutter_map.png", "histories_1_pitch.png", "scatter_flow.u_inf.png",
-                    "wake_c0003.png"]
+                    "wake_c0002.png"]  # the lowest u∞ of the scenario
     for f in figs:
         assert_png(study / "figures" / f)
