@@ -1,0 +1,158 @@
+// Benchmarks of the model around the vortex sums:
+//   time_step/<kind>/3000/<threads>   one Runge-Kutta step (four wake evaluations: both Cauchy
+//                                     sums, velocities, load coefficients and loads) of a wake
+//                                     of 3000 vortices (a wavy sheet ending in a rolled-up
+//                                     starting vortex) behind a pitching plate
+//   long_case/<kind>/3000/<threads>   a whole case: harmonic pitch, dt = 1e-3, 3000 steps (3000
+//                                     vortices at the end), histories to an in-memory observer;
+//                                     counter step_seconds_at_3000 = the median wall time of the
+//                                     last 100 steps
+// kind = direct, fmm (fmm_tolerance 1e-10) or auto. Counters from the best iteration.
+#include "wakesweep/model/aerodynamics.hpp"
+#include "wakesweep/model/simulation.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <string>
+#include <vector>
+
+using namespace wakesweep::model;
+
+namespace {
+
+const char* kind_name(KernelKind k) {
+    switch (k) {
+    case KernelKind::direct:
+        return "direct";
+    case KernelKind::reference:
+        return "reference";
+    case KernelKind::fmm:
+        return "fmm";
+    case KernelKind::automatic:
+        return "auto";
+    }
+    return "?";
+}
+
+void bench_time_step(benchmark::State& state, KernelKind kind, int threads) {
+    constexpr std::size_t n_wake = 3000;
+    FlowParams flow;
+    flow.chord = 1.0, flow.R = 0.25, flow.u_inf = 20.0;
+    PlateKinematics kin;
+    kin.alpha = 0.05, kin.alpha_dot = 0.8, kin.alpha_ddot = -3.0;
+    const double step = flow.u_inf * 1e-3; // travel per step
+    std::vector<double> x, z, g;
+    const std::size_t n_spiral = n_wake / 10;
+    for (std::size_t j = 0; j < n_wake; ++j) {
+        if (j < n_wake - n_spiral) { // newest first: the sheet next to the trailing edge
+            const double s = 0.52 + step * static_cast<double>(j);
+            x.push_back(s), z.push_back(0.02 * std::sin(0.4 * s));
+            g.push_back(2e-3 * std::cos(0.4 * s));
+        } else { // the starting vortex, rolled up at the far end
+            const double u = static_cast<double>(j - (n_wake - n_spiral)) / n_spiral;
+            const double th = 25.0 * std::sqrt(u), r = 0.6 * (1.0 - u) + 0.01;
+            x.push_back(0.52 + step * static_cast<double>(n_wake - n_spiral) + r * std::cos(th));
+            z.push_back(r * std::sin(th));
+            g.push_back(-0.01);
+        }
+    }
+    const cplx zeta_star(flow.R * 1.05, 0.0);
+    const cplx xs = kin.map(flow).to_physical(zeta_star);
+    x.push_back(xs.real()), z.push_back(xs.imag()), g.push_back(5e-3); // the nascent vortex
+    WakeEvaluator ev(n_wake + 1);
+    WakeEvaluator::Input in{};
+    in.x = x.data(), in.z = z.data(), in.gamma = g.data();
+    in.n = n_wake + 1, in.n_moving = n_wake, in.fixed_zeta = &zeta_star;
+    in.kernel.kind = kind;
+    in.kernel.threads = threads;
+    in.kernel.fmm_tolerance = 1e-10;
+    double best = 1e300, sink = 0;
+    for (auto _ : state) {
+        const auto t0 = std::chrono::steady_clock::now();
+        for (int stage = 0; stage < 4; ++stage) {
+            ev.evaluate(flow, kin, in);
+            sink += closed_form_loads(flow, kin, ev.coefficients()).Fn;
+        }
+        const double dt =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        state.SetIterationTime(dt);
+        best = std::min(best, dt);
+    }
+    benchmark::DoNotOptimize(sink);
+    state.counters["step_seconds"] = best;
+    state.counters["vortices"] = static_cast<double>(n_wake);
+}
+
+struct Timing final : Observer {
+    std::vector<double> wall; // at each history sample
+    std::size_t n = 0;
+    void history(const HistorySample& s) override {
+        wall.push_back(
+            std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+                .count());
+        n = static_cast<std::size_t>(s.n_vortices);
+    }
+    void wake(const WakeSnapshot&) override {}
+};
+
+void bench_long_case(benchmark::State& state, KernelKind kind, int threads) {
+    CaseSpec spec;
+    spec.flow.u_inf = 20.0;
+    spec.motion.initial.alpha_deg = 2.0;
+    spec.motion.pitch = {2.0, 3.0, 0.0};
+    spec.solver.dt = 1e-3;
+    spec.solver.t_end = 3.0;
+    spec.solver.kernel = kind;
+    spec.solver.fmm_tolerance = 1e-10;
+    spec.solver.threads = threads;
+    spec.output.wake_every = 0;
+    double best = 1e300, best_step = 1e300;
+    std::size_t vortices = 0;
+    for (auto _ : state) {
+        Timing obs;
+        const auto t0 = std::chrono::steady_clock::now();
+        Simulation sim(spec);
+        sim.run(obs);
+        const double dt =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        state.SetIterationTime(dt);
+        best = std::min(best, dt);
+        std::vector<double> last;
+        for (std::size_t k = std::max<std::size_t>(obs.wall.size(), 101) - 100; k < obs.wall.size();
+             ++k)
+            last.push_back(obs.wall[k] - obs.wall[k - 1]);
+        std::sort(last.begin(), last.end());
+        const double median = last.empty() ? 0.0 : last[last.size() / 2];
+        if (median < best_step) best_step = median;
+        vortices = obs.n;
+    }
+    state.counters["case_seconds"] = best;
+    state.counters["step_seconds_at_3000"] = best_step;
+    state.counters["vortices"] = static_cast<double>(vortices);
+}
+
+const int k_registered = [] {
+    for (const KernelKind kind : {KernelKind::direct, KernelKind::fmm, KernelKind::automatic})
+        for (const int threads : {1, 2}) {
+            const std::string tail =
+                std::string(kind_name(kind)) + "/3000/" + std::to_string(threads);
+            benchmark::RegisterBenchmark(
+                ("time_step/" + tail).c_str(),
+                [=](benchmark::State& s) { bench_time_step(s, kind, threads); })
+                ->UseManualTime()
+                ->Unit(benchmark::kMillisecond)
+                ->Iterations(20);
+            benchmark::RegisterBenchmark(
+                ("long_case/" + tail).c_str(),
+                [=](benchmark::State& s) { bench_long_case(s, kind, threads); })
+                ->UseManualTime()
+                ->Unit(benchmark::kSecond)
+                ->Iterations(1);
+        }
+    return 0;
+}();
+
+} // namespace

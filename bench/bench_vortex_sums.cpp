@@ -1,0 +1,209 @@
+// Benchmarks of the Cauchy sum out(t_i) = sum_j gamma_j / (t_i - s_j) (vortex_sums.hpp):
+//   vortex_sum/<kind>/<N>/<threads>        N sources uniform in a square, targets = sources
+//   vortex_sum_wake/<kind>/<N>/<threads>   N sources on a rolled-up spiral and a wavy sheet
+// kind = direct or fmm (tolerance 1e-10), N = 1e3 ... 1e6, threads = 1, 2.
+// The direct sum at N > 1e5 is timed on an evenly strided subset of 1e10 / N targets (all N
+// sources); the pairs counted are those computed.
+//
+// Counters (from the best of the iterations: the cores are shared with other work, so the
+// best time is the one least disturbed; the time column is the mean):
+//   pairs_per_second   n_targets * n_sources / time (for the FMM: the direct sum it replaces)
+//   us_per_point       time / n_targets [us]
+//   max_rel_error      max over 256 sampled targets of |out - reference| / sum_j |terms_j|
+//                      (the measure of fmm_tolerance and of the 1e-12 kernel test)
+//   max_pointwise_error  max over the sample of |out - reference| / |reference|
+//   rel_l2_error       ||out - reference||_2 / ||reference||_2 over the sample
+//   terms, m2l_per_target, near_pairs_per_target   (FMM only)
+#include "wakesweep/model/fmm.hpp"
+#include "wakesweep/model/vortex_sums.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
+using namespace wakesweep::model;
+
+namespace {
+
+struct Cloud {
+    std::vector<double> re, im, g;
+    PointsView view() const { return {re.data(), im.data(), re.size()}; }
+};
+
+Cloud uniform_cloud(std::size_t n) {
+    std::mt19937_64 rng(12345);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    Cloud c;
+    for (std::size_t i = 0; i < n; ++i) {
+        c.re.push_back(u(rng));
+        c.im.push_back(u(rng));
+        c.g.push_back(u(rng));
+    }
+    return c;
+}
+
+// A third of the points on the starting-vortex spiral, the rest on a wavy sheet of ten
+// chords (circle-plane like; strengths of a shed sheet, with noise).
+Cloud wake_cloud(std::size_t n) {
+    std::mt19937_64 rng(54321);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    Cloud c;
+    const std::size_t ns = n / 3;
+    for (std::size_t i = 0; i < n; ++i) {
+        double x, y, g;
+        if (i < ns) {
+            const double s = static_cast<double>(i) / static_cast<double>(ns);
+            const double th = 30.0 * std::sqrt(s), r = 0.01 + 0.4 * s;
+            x = 8.0 + r * std::cos(th), y = 0.3 + r * std::sin(th), g = -0.02;
+        } else {
+            const double s = static_cast<double>(i - ns) / static_cast<double>(n - ns);
+            x = 0.3 + 7.5 * s, y = 0.2 * std::sin(3.0 * x) * s, g = 0.01 * std::cos(3.0 * x);
+        }
+        c.re.push_back(x), c.im.push_back(y), c.g.push_back(g * (1.0 + 0.1 * u(rng)));
+    }
+    return c;
+}
+
+const Cloud& cloud(bool wake, std::size_t n) {
+    static std::map<std::pair<bool, std::size_t>, Cloud> cache;
+    auto it = cache.find({wake, n});
+    if (it == cache.end())
+        it = cache.emplace(std::pair{wake, n}, wake ? wake_cloud(n) : uniform_cloud(n)).first;
+    return it->second;
+}
+
+// Reference sums at 256 of the timed targets (timed target k is cloud point k * stride).
+struct Reference {
+    std::vector<std::size_t> pos; // into the timed targets
+    std::vector<double> re, im, terms;
+};
+
+const Reference& reference(bool wake, std::size_t n, std::size_t stride, std::size_t n_targets) {
+    static std::map<std::tuple<bool, std::size_t, std::size_t>, Reference> cache;
+    auto it = cache.find({wake, n, stride});
+    if (it != cache.end()) return it->second;
+    const Cloud& c = cloud(wake, n);
+    Reference r;
+    const std::size_t step = std::max<std::size_t>(1, n_targets / 256);
+    for (std::size_t k = 0; k < n_targets; k += step) {
+        const std::size_t i = k * stride;
+        double sr = 0, si = 0, t = 0;
+        cauchy_sum_reference({c.re.data() + i, c.im.data() + i, 1}, c.view(), c.g.data(), &sr, &si);
+        for (std::size_t j = 0; j < n; ++j) {
+            const double dx = c.re[i] - c.re[j], dy = c.im[i] - c.im[j], r2 = dx * dx + dy * dy;
+            if (r2 > 0) t += std::abs(c.g[j]) / std::sqrt(r2);
+        }
+        r.pos.push_back(k), r.re.push_back(sr), r.im.push_back(si), r.terms.push_back(t);
+    }
+    return cache.emplace(std::tuple{wake, n, stride}, std::move(r)).first->second;
+}
+
+void errors(benchmark::State& state, const Reference& ref, const std::vector<double>& out_re,
+            const std::vector<double>& out_im) {
+    double worst = 0, pointwise = 0, e2 = 0, r2 = 0;
+    for (std::size_t k = 0; k < ref.pos.size(); ++k) {
+        const std::size_t i = ref.pos[k];
+        const double e = std::hypot(out_re[i] - ref.re[k], out_im[i] - ref.im[k]);
+        const double m = std::hypot(ref.re[k], ref.im[k]);
+        worst = std::max(worst, e / ref.terms[k]);
+        if (m > 0) pointwise = std::max(pointwise, e / m);
+        e2 += e * e, r2 += m * m;
+    }
+    state.counters["max_rel_error"] = worst;
+    state.counters["max_pointwise_error"] = pointwise;
+    state.counters["rel_l2_error"] = std::sqrt(e2 / r2);
+}
+
+void bench_sum(benchmark::State& state, bool wake, bool fmm, std::size_t n, int threads) {
+    const Cloud& c = cloud(wake, n);
+    // The direct sum at large N: 1e10 pairs per call on a strided subset of targets.
+    const std::size_t nt = fmm ? n : std::min<std::size_t>(n, 10'000'000'000ull / n);
+    const std::size_t stride = n / nt;
+    std::vector<double> tr(nt), ti(nt), out_re(nt), out_im(nt);
+    for (std::size_t k = 0; k < nt; ++k) tr[k] = c.re[k * stride], ti[k] = c.im[k * stride];
+    const Reference& ref = reference(wake, n, stride, nt);
+    FmmWorkspace ws;
+    FmmStats stats;
+    FmmOptions fo;
+    fo.tolerance = 1e-10;
+    fo.threads = threads;
+    KernelOptions ko;
+    ko.threads = threads;
+    const PointsView targets{tr.data(), ti.data(), nt};
+    double best = 1e300;
+    for (auto _ : state) {
+        const auto t0 = std::chrono::steady_clock::now();
+        if (fmm) {
+            fmm_cauchy_sum(targets, c.view(), c.g.data(), out_re.data(), out_im.data(), fo, &ws,
+                           &stats);
+        } else {
+            cauchy_sum(targets, c.view(), c.g.data(), out_re.data(), out_im.data(), ko);
+        }
+        const double dt =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        state.SetIterationTime(dt);
+        best = std::min(best, dt);
+        benchmark::DoNotOptimize(out_re.data());
+    }
+    const double pairs = static_cast<double>(nt) * static_cast<double>(n);
+    state.counters["pairs_per_second"] = pairs / best;
+    state.counters["us_per_point"] = best / static_cast<double>(nt) * 1e6;
+    state.counters["best_seconds"] = best;
+    errors(state, ref, out_re, out_im);
+    if (fmm) {
+        state.counters["terms"] = stats.order;
+        state.counters["m2l_per_target"] =
+            static_cast<double>(stats.m2l) / static_cast<double>(stats.target_nodes);
+        state.counters["near_pairs_per_target"] =
+            static_cast<double>(stats.near_pairs) / static_cast<double>(nt);
+    }
+}
+
+// Iterations so that a case takes about a second of kernel time (3 to 50).
+benchmark::IterationCount iterations(bool fmm, std::size_t n, int threads) {
+    const double pairs =
+        fmm ? 0.0
+            : static_cast<double>(std::min<std::size_t>(n, 10'000'000'000ull / n)) *
+                  static_cast<double>(n);
+    const double est = fmm ? static_cast<double>(n) * 0.6e-6 : pairs / 6.0e9;
+    const double per = est / threads;
+    return static_cast<benchmark::IterationCount>(std::clamp(1.0 / per, 3.0, 50.0));
+}
+
+const int k_registered = [] {
+    const std::size_t sizes[] = {1000, 3000, 10000, 30000, 100000, 300000, 1000000};
+    for (const bool wake : {false, true})
+        for (const bool fmm : {false, true})
+            for (const std::size_t n : sizes)
+                for (const int threads : {1, 2}) {
+                    if (wake && !fmm && n > 100000) continue; // the direct sum ignores geometry
+                    const std::string name =
+                        std::string(wake ? "vortex_sum_wake/" : "vortex_sum/") +
+                        (fmm ? "fmm/" : "direct/") + std::to_string(n) + "/" +
+                        std::to_string(threads);
+                    benchmark::RegisterBenchmark(
+                        name.c_str(),
+                        [=](benchmark::State& s) { bench_sum(s, wake, fmm, n, threads); })
+                        ->UseManualTime()
+                        ->Unit(benchmark::kMillisecond)
+                        ->Iterations(iterations(fmm, n, threads));
+                }
+    return 0;
+}();
+
+} // namespace
+
+int main(int argc, char** argv) {
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+    benchmark::AddCustomContext("vortex_sum_isa", cauchy_sum_isa());
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}
