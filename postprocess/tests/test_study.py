@@ -137,12 +137,28 @@ def test_real_study_directory(tmp_path):
     df = ws.load_study(out)
     assert len(df) == 2
     assert df.attrs["source"].endswith("study.h5")
+    assert df.attrs["swept_keys"] == "flow.u_inf"
     assert (df["status"] == "completed").all()
+    assert sorted(df["flow.u_inf"].tolist()) == [10.0, 15.0]
+    assert df.attrs["units"]["Hz_final"] == "m" and df.attrs["units"]["alpha_final"] == "rad"
     files = ws.case_files(out, df)
     assert len(files) == 2
-    speeds = sorted(ws.read_params(p)["flow.u_inf"] for p in files)
-    assert speeds == [10.0, 15.0]
-    u_col = [c for c in df.columns if "u_inf" in str(c)]
-    assert u_col and sorted(df[u_col[0]].tolist()) == [10.0, 15.0]
+    # each row describes its own case file: parameters, final values, linear theory
+    for (_, row), path in zip(df.iterrows(), files):
+        case = ws.load_case(path, backend="numpy")
+        assert case.params["flow.u_inf"] == row["flow.u_inf"]
+        assert case.attrs["steps"] == row["steps"] == 100
+        assert row["Hz_final"] == pytest.approx(case["Hz"][-1], rel=1e-12)
+        assert row["alpha_final"] == pytest.approx(case["alpha"][-1], rel=1e-12)
+        if "linear.flutter_speed" in case.attrs:
+            assert row["linear_flutter_speed"] == pytest.approx(case.attrs["linear.flutter_speed"])
+    # the CSV holds the same table
     csv = pd.read_csv(out / "summary.csv")
-    assert len(csv) == 2
+    assert csv["id"].tolist() == df["id"].tolist()
+    np.testing.assert_allclose(csv["Hz_final"], df["Hz_final"], rtol=1e-12)
+    # and the report draws it: histories, a wake, the metrics against u_inf
+    figs = ws.write_report(out, log=lambda *_: None)
+    names = sorted(p.name for p in figs)
+    assert "scatter_flow.u_inf.png" in names
+    assert any(n.startswith("histories_") for n in names)
+    assert any(n.startswith("wake_") for n in names)

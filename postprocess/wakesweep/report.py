@@ -205,14 +205,16 @@ def write_report(directory, out_dir=None, log=print) -> list:
 
 def _pick_metrics(metrics):
     """The index metrics in the order they are worth a panel: steady values, peaks, damping,
-    frequencies, linear theory, then the rest (stable within each rank)."""
+    frequencies, linear theory, then the rest; lag (Hx) metrics after plunge and pitch ones,
+    since lag barely moves unless excited (paper Sec. V.C)."""
     rank = ("steady", "peak", "damping", "frequency", "linear", "final")
 
     def score(name):
+        lag = name.startswith("Hx")
         for i, word in enumerate(rank):
             if word in name:
-                return i
-        return len(rank)
+                return (lag, i)
+        return (lag, len(rank))
 
     return sorted(metrics, key=score)
 
