@@ -8,6 +8,9 @@
 // Counters (from the best of the iterations: the cores are shared with other work, so the
 // best time is the one least disturbed; the time column is the mean):
 //   pairs_per_second   n_targets * n_sources / time (for the FMM: the direct sum it replaces)
+//   cpu_pairs_per_second  the same over the largest CPU time of the team's threads (busy or
+//                      spinning): the wall time the call would take if its threads never
+//                      waited for a core, which on a loaded machine the wall time also counts
 //   us_per_point       time / n_targets [us]
 //   max_rel_error      max over 256 sampled targets of |out - reference| / sum_j |terms_j|
 //                      (the measure of fmm_tolerance and of the 1e-12 kernel test)
@@ -18,10 +21,12 @@
 #include "wakesweep/model/vortex_sums.hpp"
 
 #include <benchmark/benchmark.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <map>
 #include <random>
 #include <string>
@@ -120,6 +125,27 @@ void errors(benchmark::State& state, const Reference& ref, const std::vector<dou
     state.counters["rel_l2_error"] = std::sqrt(e2 / r2);
 }
 
+double thread_cpu_seconds() {
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// CPU clocks of the threads of an OpenMP team of the given size (the pool's threads persist
+// from region to region, so the kernel's team is this team).
+std::vector<double> team_cpu_seconds(int threads) {
+    std::vector<double> t(static_cast<std::size_t>(threads), 0.0);
+#pragma omp parallel num_threads(threads)
+    t[static_cast<std::size_t>(omp_get_thread_num())] = thread_cpu_seconds();
+    return t;
+}
+
+double largest_delta(const std::vector<double>& a, const std::vector<double>& b) {
+    double m = 0;
+    for (std::size_t k = 0; k < a.size(); ++k) m = std::max(m, b[k] - a[k]);
+    return m;
+}
+
 void bench_sum(benchmark::State& state, bool wake, bool fmm, std::size_t n, int threads) {
     const Cloud& c = cloud(wake, n);
     // The direct sum at large N: 1e10 pairs per call on a strided subset of targets.
@@ -136,8 +162,9 @@ void bench_sum(benchmark::State& state, bool wake, bool fmm, std::size_t n, int 
     KernelOptions ko;
     ko.threads = threads;
     const PointsView targets{tr.data(), ti.data(), nt};
-    double best = 1e300;
+    double best = 1e300, best_cpu = 1e300;
     for (auto _ : state) {
+        const std::vector<double> c0 = team_cpu_seconds(threads);
         const auto t0 = std::chrono::steady_clock::now();
         if (fmm) {
             fmm_cauchy_sum(targets, c.view(), c.g.data(), out_re.data(), out_im.data(), fo, &ws,
@@ -147,12 +174,15 @@ void bench_sum(benchmark::State& state, bool wake, bool fmm, std::size_t n, int 
         }
         const double dt =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        best_cpu = std::min(best_cpu, largest_delta(c0, team_cpu_seconds(threads)));
         state.SetIterationTime(dt);
         best = std::min(best, dt);
         benchmark::DoNotOptimize(out_re.data());
     }
     const double pairs = static_cast<double>(nt) * static_cast<double>(n);
     state.counters["pairs_per_second"] = pairs / best;
+    state.counters["cpu_pairs_per_second"] = pairs / best_cpu;
+    state.counters["cpu_us_per_point"] = best_cpu / static_cast<double>(nt) * 1e6;
     state.counters["us_per_point"] = best / static_cast<double>(nt) * 1e6;
     state.counters["best_seconds"] = best;
     errors(state, ref, out_re, out_im);
