@@ -196,3 +196,20 @@ def test_empty_failed_case_file(tmp_path):
     assert len(case["time"]) == 0 and case.params["flow.u_inf"] == 12.0
     with pytest.raises(LookupError, match="no snapshot"):
         ws.wake_snapshot(path)
+
+
+def test_works_without_xarray(sudden_start, monkeypatch, tmp_path):
+    # As if xarray were not installed: `import xarray` raises ImportError.
+    import sys
+
+    from wakesweep import case as case_mod
+
+    monkeypatch.setitem(sys.modules, "xarray", None)
+    monkeypatch.setattr(case_mod, "_XR_STATE", {})
+    loaded = ws.load_case(sudden_start)
+    assert type(loaded) is ws.CaseData
+    with pytest.raises(ImportError):
+        ws.load_case(sudden_start, backend="xarray")
+    ws.plot_histories(loaded, out=tmp_path / "h.png")
+    ws.plot_wake(loaded, out=tmp_path / "w.png")
+    assert (tmp_path / "h.png").stat().st_size > 0 and (tmp_path / "w.png").stat().st_size > 0
