@@ -213,3 +213,32 @@ def test_works_without_xarray(sudden_start, monkeypatch, tmp_path):
     ws.plot_histories(loaded, out=tmp_path / "h.png")
     ws.plot_wake(loaded, out=tmp_path / "w.png")
     assert (tmp_path / "h.png").stat().st_size > 0 and (tmp_path / "w.png").stat().st_size > 0
+
+
+def test_kelvin_with_initial_circulation(tmp_path):
+    # Paper Sec. V.C / configs/fig7_impulse_z.yaml, shortened: released from the steady state
+    # with the steady bound circulation Gamma_b0 = -pi l u sin(alpha) and a vertical impulse.
+    # Kelvin (model.md): Gamma_b + sum of the wake circulations = Gamma_b0 at every snapshot.
+    from conftest import run_case
+
+    path = run_case("""\
+section: {equilibrium: {Hx: 0.0, Hz: 0.0, alpha_deg: 5.0}}
+flow: {u_inf: 10.0}
+motion:
+  type: aeroelastic
+  initial: {Hz: 0.0167, alpha_deg: 5.96, Hz_dot: 2.0, Gamma_b: -3.2620}
+solver: {dt: 2.0e-3, t_end: 0.2}
+output: {history_every: 1, wake_every: 20}
+""", tmp_path / "impulse.h5")
+    case = ws.load_case(path, backend="numpy")
+    gb0 = case.params["motion.initial.Gamma_b"]
+    assert gb0 == -3.262
+    times = ws.wake_times(path)
+    assert len(times) == 6
+    for t in times:
+        snap = ws.wake_snapshot(case, t)
+        i = int(np.argmin(np.abs(case["time"] - t)))
+        assert case["Gamma_b"][i] + snap.gamma.sum() == pytest.approx(gb0, abs=1e-12)
+    # the impulse: the plate starts moving up at 2 m/s from 0.0167 m
+    assert case["Hz"][0] == pytest.approx(0.0167) and case["Hz_dot"][0] == pytest.approx(2.0)
+    assert case["Hz"].max() > 0.0167 + 0.01
