@@ -84,6 +84,8 @@ def test_scatter_of_a_case_directory(aeroelastic_cases, tmp_path):
     assert cli.main(["plot", "scatter", str(root), "--x", "flow.u_inf", "--y", "steps",
                      "-o", str(out)]) == 0
     assert_png(out)
+    assert cli.main(["plot", "scatter", str(root), "--x", "flow.u_inf", "--y",
+                     "steps,motion.initial.alpha_deg", "-o", str(out)]) == 0
 
 
 def test_report_writes_the_standard_figures(aeroelastic_cases, sudden_start, tmp_path, capsys):

@@ -23,7 +23,9 @@ KINDS = {
 
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="python3 -m wakesweep",
-                                description="Plots of wakesweep case files and studies.")
+                                description="Plots of wakesweep case files and studies.",
+                                epilog="Exit codes: 0 success; 1 the inputs could not be read or "
+                                       "plotted; 2 a bad command line.")
     sub = p.add_subparsers(dest="command", required=True, metavar="{plot,report}")
     plot = sub.add_parser("plot", help="draw one figure",
                           description="Draw one figure. KIND: " + "; ".join(
@@ -46,7 +48,8 @@ def _parser() -> argparse.ArgumentParser:
     plot.add_argument("--clip", type=float, default=98.0,
                       help="wake: colour limit as a percentile of |Γ| (default 98)")
     plot.add_argument("--x", dest="x", default=None, help="flutter/scatter: x column")
-    plot.add_argument("--y", dest="y", default=None, help="scatter: y column")
+    plot.add_argument("--y", dest="y", default=None,
+                      help="scatter: y column, or comma-separated columns (one panel each)")
     plot.add_argument("--color-by", default=None, help="scatter: colour column")
     rep = sub.add_parser("report", help="write the standard figures of a study",
                          description="Write the standard figures of a study as PNG into "
@@ -98,8 +101,9 @@ def _plot(args) -> int:
     elif args.kind == "scatter":
         if len(args.paths) != 1 or not args.x or not args.y:
             raise _Usage("plot scatter takes one study directory and --x COL --y COL")
-        plots.plot_scatter(args.paths[0], args.x, args.y, color_by=args.color_by,
-                           out=args.output)
+        ys = [c for c in args.y.split(",") if c]
+        plots.plot_scatter(args.paths[0], args.x, ys if len(ys) > 1 else ys[0],
+                           color_by=args.color_by, out=args.output)
     print(f"wrote {args.output}")
     return EXIT_OK
 
