@@ -25,6 +25,7 @@ constexpr double k_samples_per_period = 8.0;         // target after decimation
 constexpr double k_min_samples_per_period = 3.0;     // never decimate below this
 constexpr double k_spectrum_floor_factor = 30.0;     // periodogram peak vs median (chi^2_2 tail)
 constexpr double k_spectrum_relative = 1e-8;         // periodogram peak vs largest
+constexpr std::size_t k_welch_segment = 4096;        // periodogram segment length
 
 Index idx(std::size_t i) {
     return static_cast<Index>(i);
@@ -116,41 +117,52 @@ void fft(std::vector<cd>& a, const std::vector<cd>& tw, std::size_t tw_stride) {
     }
 }
 
-// Highest frequency [Hz] of a significant peak of the Hann-windowed periodogram of y (mean
-// removed, zero-padded to m = 2^k >= n): a local maximum above k_spectrum_floor_factor x the
-// median (white-noise bins are exponentially distributed: P(bin > 30 median) = 2^-30) and above
-// k_spectrum_relative x the largest. 0 when nothing is significant. One complex FFT of size
-// m/2 (even samples real, odd imaginary) and the split X_k = E_k + e^{-2 pi i k/m} O_k.
+// Highest frequency [Hz] of a significant peak of the Welch periodogram of y (mean removed;
+// Hann-windowed segments of m = min(2^k >= n, k_welch_segment) samples, half overlapping,
+// periodograms averaged): a local maximum above k_spectrum_floor_factor x the median (a white
+// noise bin is exponentially distributed or, averaged, narrower: P(bin > 30 median) <= 2^-30)
+// and above k_spectrum_relative x the largest. 0 when nothing is significant. Each segment is one
+// complex FFT of size m/2 (even samples real, odd imaginary) and the split
+// X_k = E_k + e^{-2 pi i k/m} O_k. Segments keep the FFT in cache (a 20 000-sample record costs
+// a third of one padded 32 768-point transform).
 double significant_bandwidth(std::span<const double> y, double dt) {
     const std::size_t n = y.size();
     std::size_t m = 2;
-    while (m < n) m <<= 1;
+    while (m < n && m < k_welch_segment) m <<= 1;
     const std::size_t h = m / 2;
+    const std::size_t seg_len = std::min(n, m); // samples per segment (zero-padded to m)
+    const std::size_t hop = seg_len / 2;
+    const std::size_t segments = n <= seg_len ? 1 : 1 + (n - seg_len + hop - 1) / hop;
     const double mean = std::accumulate(y.begin(), y.end(), 0.0) / to_d(n);
-    // Hann weight 1/2 - 1/2 cos(2 pi (i + 1/2) / n), its cosine by rotation (re-synchronised).
-    const double win_ang = k_two_pi / to_d(n);
-    const cd win_step = std::polar(1.0, win_ang);
-    cd win(1.0, 0.0);
-    auto windowed = [&](std::size_t i) {
-        if (i >= n) return 0.0;
-        win = (i % 32 == 0) ? std::polar(1.0, win_ang * (to_d(i) + 0.5)) : mul(win, win_step);
-        return (0.5 - 0.5 * win.real()) * (y[i] - mean);
-    };
-    std::vector<cd> z(h);
-    for (std::size_t i = 0; i < h; ++i) {
-        const double re = windowed(2 * i);
-        const double im = windowed(2 * i + 1);
-        z[i] = cd(re, im);
-    }
     const std::vector<cd> tw = twiddles(m, h + 1); // e^{-2 pi i k/m}; the size-h FFT: stride 2
-    fft(z, tw, 2);
-    std::vector<double> p(h + 1);
-    for (std::size_t k = 0; k <= h; ++k) {
-        const cd zk = z[k % h];
-        const cd zc = std::conj(z[(h - k) % h]);
-        const cd even = 0.5 * (zk + zc);
-        const cd odd = cd(0.0, -0.5) * (zk - zc);
-        p[k] = std::norm(even + mul(tw[k], odd));
+    // Hann weights 1/2 - 1/2 cos(2 pi (i + 1/2) / seg_len), cosines by rotation.
+    std::vector<double> hann(seg_len);
+    {
+        const double ang = k_two_pi / to_d(seg_len);
+        const cd step = std::polar(1.0, ang);
+        cd w(1.0, 0.0);
+        for (std::size_t i = 0; i < seg_len; ++i) {
+            w = (i % 32 == 0) ? std::polar(1.0, ang * (to_d(i) + 0.5)) : mul(w, step);
+            hann[i] = 0.5 - 0.5 * w.real();
+        }
+    }
+    std::vector<double> p(h + 1, 0.0);
+    std::vector<cd> z(h);
+    for (std::size_t sgm = 0; sgm < segments; ++sgm) {
+        // The last segment ends at the last sample (it may overlap its neighbour more).
+        const std::size_t start = sgm + 1 == segments ? n - seg_len : sgm * hop;
+        auto sample = [&](std::size_t i) {
+            return i < seg_len ? hann[i] * (y[start + i] - mean) : 0.0;
+        };
+        for (std::size_t i = 0; i < h; ++i) z[i] = cd(sample(2 * i), sample(2 * i + 1));
+        fft(z, tw, 2);
+        for (std::size_t k = 0; k <= h; ++k) {
+            const cd zk = z[k % h];
+            const cd zc = std::conj(z[(h - k) % h]);
+            const cd even = 0.5 * (zk + zc);
+            const cd odd = cd(0.0, -0.5) * (zk - zc);
+            p[k] += std::norm(even + mul(tw[k], odd));
+        }
     }
     const std::size_t bins = p.size();
     std::vector<double> sorted(p.begin() + 1, p.end());

@@ -397,9 +397,10 @@ TEST_CASE("degenerate inputs give a status, never garbage or a throw", "[signal]
 }
 
 TEST_CASE("a 20 000-sample fit takes well under 50 ms", "[signal][performance]") {
-    // The fit runs once per case and degree of freedom in sweeps of thousands. Measured ~2-4 ms
-    // (idle 2-core machine, Release); the bound is the requirement, 50 ms, per fit (mean of 10,
-    // automatic decimation including the periodogram).
+    // The fit runs once per case and degree of freedom in sweeps of thousands. Measured 1.8 ms
+    // of CPU per fit (Release, g++ 12), 3-11 ms wall on the shared 2-core machine under load;
+    // the bound is the requirement, 50 ms per fit (mean of 10, automatic decimation including
+    // the periodogram). Sanitizer and unoptimised builds only get a 10x looser sanity bound.
     const std::vector<double> y =
         synth(k_dt, k_n, 0.5, {{2.3, -0.1, 0.6, 0.3}, {5.1, 0.3, 1.0, -1.0}}, 30.0, 2);
     const auto start = std::chrono::steady_clock::now();
@@ -411,8 +412,13 @@ TEST_CASE("a 20 000-sample fit takes well under 50 ms", "[signal][performance]")
             .count() /
         10.0;
     INFO("mean time per fit " << ms << " ms");
+#if defined(__SANITIZE_ADDRESS__) || !defined(NDEBUG)
+    constexpr double k_budget_ms = 500.0;
+#else
+    constexpr double k_budget_ms = 50.0;
+#endif
     CHECK(ok == 10);
-    CHECK(ms < 50.0);
+    CHECK(ms < k_budget_ms);
 }
 
 TEST_CASE("envelope decay agrees with the pencil", "[signal]") {

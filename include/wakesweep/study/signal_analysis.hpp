@@ -14,7 +14,8 @@
 //        sums of exponentials: a block mean of e^{s t} is H(s) e^{s t_block} with
 //        H(s) = (1/q) sum_{k<q} e^{s k dt}, so poles are unchanged, white noise stays white with
 //        variance / q, and H is divided out of the amplitudes). q puts about 8 samples in the
-//        shortest significant period (found from a Hann-windowed periodogram) and at most
+//        shortest significant period (found from a Welch periodogram, Hann segments of 4096
+//        samples: the highest local maximum above 30 x the median bin) and at most
 //        about max_fit_samples samples in the window;
 //      - the pencil works on first differences d_j = y_{j+1} - y_j of the block means (they
 //        annihilate the offset and keep the other poles): Y[i][j] = d[i + j] with L + 1 columns,
@@ -26,8 +27,9 @@
 //        least squares (V1, V2 = the M leading right singular vectors without the last / first
 //        row), s = ln(z) / (q dt);
 //      - c and the complex amplitudes follow from linear least squares with the poles fixed.
-//    Cost: O(N) for the block means and periodogram (N log N) plus O(M^3 + L^3); a 20 000-sample
-//    record takes about a millisecond.
+//    Cost: O(N log 4096) for the periodogram, O(N) for the block means and the residual, plus
+//    O(L^3) for the (L+1)^2 eigenproblem: a 20 000-sample record takes about 2 ms of CPU (1 ms
+//    with max_frequency_hz given), whatever its length up to the decimation.
 // 2. Envelope decay (fit_envelope_decay), a cross-check for one dominant oscillation: the
 //    extrema of y - c (sub-sample by a local quadratic fit), then the weighted least-squares
 //    line ln|y_i - c| = a - sigma t_i (logarithmic decrement delta = sigma T per period).
