@@ -162,3 +162,16 @@ def test_real_study_directory(tmp_path):
     assert "scatter_flow.u_inf.png" in names
     assert any(n.startswith("histories_") for n in names)
     assert any(n.startswith("wake_") for n in names)
+
+
+def test_swept_columns_of_a_list_sweep():
+    from wakesweep.report import swept_columns
+
+    df = pd.DataFrame({"flow.u_inf": [10.0, 20.0, 30.0, 10.0, 10.0],
+                       "motion.initial.Hx_dot": [0.0, 0.0, 0.0, 0.0, 2.0],  # one list entry
+                       "section.mu": [0.05, 0.1, 0.05, 0.1, 0.05],           # 3 vs 2: no axis
+                       "motion.free": ["[x, z]"] * 5, "Hz_steady": [1.0, 2, 3, 4, 5]})
+    assert swept_columns(df) == ["flow.u_inf"]
+    grid = pd.DataFrame({"section.mu": [0.05, 0.05, 0.1, 0.1], "flow.u_inf": [1.0, 2, 1, 2]})
+    grid.attrs["swept_keys"] = "section.mu,flow.u_inf"
+    assert swept_columns(grid) == ["section.mu", "flow.u_inf"]

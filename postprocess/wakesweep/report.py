@@ -94,20 +94,23 @@ def _metric_columns(df, swept):
 
 
 def swept_columns(df) -> list:
-    """Numeric index columns that are case parameters varying over the study: the index's
-    `swept_keys` attribute when it has one, else the dotted parameter columns that vary."""
+    """Numeric index columns that are case parameters swept over the study: the index's
+    `swept_keys` attribute when it has one, else the dotted parameter columns; an axis has 3 or
+    more distinct values, or 2 taken equally often (as a grid or zip makes them): a key that a
+    `list` of explicit cases sets in one of them, such as an initial velocity, is no axis."""
     declared = df.attrs.get("swept_keys")
     if isinstance(declared, str) and declared.strip():
-        keys = [k.strip() for k in declared.split(",") if k.strip() in df.columns]
-        return [k for k in keys if df[k].dtype.kind in "fiu" and df[k].nunique(dropna=True) > 1]
-    out = []
-    for col in df.columns:
-        name = str(col)
-        if name in _BOOKKEEPING or not name.startswith(_PARAM_PREFIXES):
-            continue
-        if df[col].dtype.kind in "fiu" and df[col].nunique(dropna=True) > 1:
-            out.append(name)
-    return out
+        candidates = [k.strip() for k in declared.split(",") if k.strip() in df.columns]
+    else:
+        candidates = [str(c) for c in df.columns
+                      if str(c) not in _BOOKKEEPING and str(c).startswith(_PARAM_PREFIXES)]
+    def is_axis(col):
+        if df[col].dtype.kind not in "fiu":
+            return False
+        counts = df[col].value_counts(dropna=True)
+        return len(counts) >= 3 or (len(counts) == 2 and counts.iloc[0] == counts.iloc[1])
+
+    return [k for k in candidates if is_axis(k)]
 
 
 def write_report(directory, out_dir=None, log=print) -> list:
