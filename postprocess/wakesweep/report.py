@@ -124,7 +124,7 @@ def write_report(directory, out_dir=None, log=print) -> list:
       largest α0, then lowest u∞, then shortest run (Figs. 6, 8, 9);
     - ``flutter_map.png``: the flutter boundary, nonlinear vs linear, when the study has one;
     - ``scatter_<parameter>.png``: the per-case metrics of the index (steady and peak values,
-      damping, frequencies, ...) against each swept parameter.
+      damping, frequencies, ...) against each sweep axis (see swept_columns).
     """
     directory = Path(directory)
     out_dir = Path(out_dir) if out_dir is not None else directory / "figures"
