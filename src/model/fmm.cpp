@@ -24,9 +24,7 @@ struct BuildPoint {
     std::uint32_t index;
 };
 
-// An adaptive quadtree over one point set, nodes in breadth-first order (the children of a
-// node are consecutive, levels are contiguous), the points of every node contiguous.
-// Scratch of a tree build, shared by the two trees.
+// Scratch of a tree build (one per tree: the two are built side by side).
 struct BuildScratch {
     std::vector<BuildPoint> pts, tmp;                // points being partitioned
     std::vector<std::uint8_t> code;                  // quadrant of each point
@@ -37,6 +35,8 @@ struct BuildScratch {
     }
 };
 
+// An adaptive quadtree over one point set, nodes in breadth-first order (the children of a
+// node are consecutive, levels are contiguous), the points of every node contiguous.
 struct Tree {
     std::vector<double> x, y, g;           // points in tree order (g: strengths, sources only)
     std::vector<std::uint32_t> index;      // original index of each tree point

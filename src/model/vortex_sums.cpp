@@ -177,12 +177,14 @@ void cauchy_sum(PointsView targets, PointsView sources, const double* gamma, dou
 }
 
 bool fmm_preferred(std::size_t n_targets, std::size_t n_sources) {
-    // Direct: n_t n_s / 6.3e9 s on a core; FMM: about c (n_t + n_s) s. The FMM wins when the
-    // harmonic-mean-like size n_t n_s / (n_t + n_s) passes the measured crossover; both costs
-    // scale alike with threads, so the rule does not depend on them (docs/performance.md).
-    constexpr double k_crossover = 6000.0;
-    const double nt = static_cast<double>(n_targets), ns = static_cast<double>(n_sources);
+    // Direct: n_t n_s / 6.3e9 s on a core; FMM: about c (n_t + n_s) s. The FMM wins when
+    // h = n_t n_s / (n_t + n_s) passes the crossover, measured for the model's wake
+    // evaluations (n vortices: h = 2n/3 and n/2 for its two sums) on one core: the FMM is
+    // faster from n ~ 1100 vortices (h ~ 700) on, 1.9x at 3000, 4.9x at 1e4. Both costs
+    // scale alike with threads, so the rule depends on the sizes only (docs/performance.md).
+    constexpr double k_crossover = 1000.0;
     if (n_targets == 0 || n_sources == 0) return false;
+    const double nt = static_cast<double>(n_targets), ns = static_cast<double>(n_sources);
     return nt * ns / (nt + ns) >= k_crossover;
 }
 

@@ -34,11 +34,13 @@
 
 namespace wakesweep::model {
 
+// leaf_size and ratio: the fastest of leaf 32...400 and ratio 0.5...0.7 at N = 1e5 for uniform,
+// wake-like and clustered points (docs/performance.md).
 struct FmmOptions {
-    double tolerance = 1.0e-10; // error bound per target, relative to sum_j |terms| [-]
-    int threads = 0;            // OpenMP threads; 0 = the OpenMP default
-    std::size_t leaf_size = 64; // a node with more points (of its tree) is split [-]
-    double ratio = 0.6;         // largest M2L convergence ratio rho accepted [-]
+    double tolerance = 1.0e-10;  // error bound per target, relative to sum_j |terms| [-]
+    int threads = 0;             // OpenMP threads; 0 = the OpenMP default
+    std::size_t leaf_size = 128; // a node with more points (of its tree) is split [-]
+    double ratio = 0.6;          // largest M2L convergence ratio rho accepted [-]
 };
 
 // What the last evaluation did (for benchmarks and tests).
@@ -57,8 +59,9 @@ struct FmmStats {
     double downward_time = 0;     // wall time of traversal, M2L, L2L, L2P, near field [s]
 };
 
-// Buffers of one FMM evaluation, kept between calls so that a time loop does not allocate.
-// Copying gives an empty workspace (it is scratch).
+// Buffers of one FMM evaluation, kept between calls so that a time loop does not allocate
+// (one call at a time: a workspace is not shared by concurrent calls). Copying gives an
+// empty workspace (it is scratch).
 class FmmWorkspace {
   public:
     FmmWorkspace();
