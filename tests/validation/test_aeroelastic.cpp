@@ -283,3 +283,24 @@ TEST_CASE("impulses: a horizontal one excites the lag mode, a vertical one does 
     CHECK(std::abs(lag[0] / (2.0 / (2 * k_pi * 12.5)) - 1.0) < 0.10);
     CHECK(lag[1] < 0.05 * lag[0]);
 }
+
+TEST_CASE("past divergence the case ends as diverged and keeps its history",
+          "[validation][aeroelastic][divergence]") {
+    // Paper section at 30 m/s, above the static divergence speed 24.84 m/s (closed form
+    // l w_alpha / sqrt(32 mu)): alpha runs away until |alpha - alpha_e| passes the configured
+    // bound (here 20 deg); the outcome is `diverged` with a message naming the bound, and the
+    // rows up to that time are all reported.
+    CaseSpec c = paper_section(30.0, 2.0, true);
+    c.section.equilibrium.alpha_deg = 0.0;
+    c.solver.dt = 2e-3, c.solver.t_end = 5.0;
+    c.solver.divergence.max_alpha_deg = 20.0;
+    model::CaseOutcome outcome;
+    const Collector out = testing::run(c, &outcome);
+    INFO(outcome.message);
+    CHECK(outcome.status == CaseStatus::diverged);
+    CHECK(outcome.message.find("alpha") != std::string::npos);
+    REQUIRE(!out.rows.empty());
+    CHECK(out.rows.back().time < c.solver.t_end);
+    CHECK(std::abs(out.rows.back().alpha) > 20.0 * k_deg);
+    CHECK(out.rows.size() == static_cast<std::size_t>(outcome.steps) + 1);
+}
