@@ -7,15 +7,19 @@
 //                                     vortices at the end), histories to an in-memory observer;
 //                                     counter step_seconds_at_3000 = the median wall time of the
 //                                     last 100 steps
-// kind = direct, fmm (fmm_tolerance 1e-10) or auto. Counters from the best iteration.
+// kind = direct, fmm (fmm_tolerance 1e-10) or auto. Counters from the best iteration;
+// step_cpu_seconds is the largest CPU time of the team's threads (see bench_vortex_sums.cpp),
+// case_cpu_seconds the process CPU time of the case (all threads).
 #include "wakesweep/model/aerodynamics.hpp"
 #include "wakesweep/model/simulation.hpp"
 
 #include <benchmark/benchmark.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -35,6 +39,19 @@ const char* kind_name(KernelKind k) {
         return "auto";
     }
     return "?";
+}
+
+double clock_seconds(clockid_t id) {
+    timespec t{};
+    clock_gettime(id, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+std::vector<double> team_cpu_seconds(int threads) {
+    std::vector<double> t(static_cast<std::size_t>(threads), 0.0);
+#pragma omp parallel num_threads(threads)
+    t[static_cast<std::size_t>(omp_get_thread_num())] = clock_seconds(CLOCK_THREAD_CPUTIME_ID);
+    return t;
 }
 
 void bench_time_step(benchmark::State& state, KernelKind kind, int threads) {
@@ -69,8 +86,9 @@ void bench_time_step(benchmark::State& state, KernelKind kind, int threads) {
     in.kernel.kind = kind;
     in.kernel.threads = threads;
     in.kernel.fmm_tolerance = 1e-10;
-    double best = 1e300, sink = 0;
+    double best = 1e300, best_cpu = 1e300, sink = 0;
     for (auto _ : state) {
+        const std::vector<double> c0 = team_cpu_seconds(threads);
         const auto t0 = std::chrono::steady_clock::now();
         for (int stage = 0; stage < 4; ++stage) {
             ev.evaluate(flow, kin, in);
@@ -78,11 +96,16 @@ void bench_time_step(benchmark::State& state, KernelKind kind, int threads) {
         }
         const double dt =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const std::vector<double> c1 = team_cpu_seconds(threads);
+        double cpu = 0;
+        for (std::size_t k = 0; k < c0.size(); ++k) cpu = std::max(cpu, c1[k] - c0[k]);
         state.SetIterationTime(dt);
         best = std::min(best, dt);
+        best_cpu = std::min(best_cpu, cpu);
     }
     benchmark::DoNotOptimize(sink);
     state.counters["step_seconds"] = best;
+    state.counters["step_cpu_seconds"] = best_cpu;
     state.counters["vortices"] = static_cast<double>(n_wake);
 }
 
@@ -109,10 +132,11 @@ void bench_long_case(benchmark::State& state, KernelKind kind, int threads) {
     spec.solver.fmm_tolerance = 1e-10;
     spec.solver.threads = threads;
     spec.output.wake_every = 0;
-    double best = 1e300, best_step = 1e300;
+    double best = 1e300, best_step = 1e300, best_cpu = 1e300;
     std::size_t vortices = 0;
     for (auto _ : state) {
         Timing obs;
+        const double c0 = clock_seconds(CLOCK_PROCESS_CPUTIME_ID);
         const auto t0 = std::chrono::steady_clock::now();
         Simulation sim(spec);
         sim.run(obs);
@@ -120,6 +144,7 @@ void bench_long_case(benchmark::State& state, KernelKind kind, int threads) {
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         state.SetIterationTime(dt);
         best = std::min(best, dt);
+        best_cpu = std::min(best_cpu, clock_seconds(CLOCK_PROCESS_CPUTIME_ID) - c0);
         std::vector<double> last;
         for (std::size_t k = std::max<std::size_t>(obs.wall.size(), 101) - 100; k < obs.wall.size();
              ++k)
@@ -130,6 +155,7 @@ void bench_long_case(benchmark::State& state, KernelKind kind, int threads) {
         vortices = obs.n;
     }
     state.counters["case_seconds"] = best;
+    state.counters["case_cpu_seconds"] = best_cpu;
     state.counters["step_seconds_at_3000"] = best_step;
     state.counters["vortices"] = static_cast<double>(vortices);
 }

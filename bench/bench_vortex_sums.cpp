@@ -2,8 +2,9 @@
 //   vortex_sum/<kind>/<N>/<threads>        N sources uniform in a square, targets = sources
 //   vortex_sum_wake/<kind>/<N>/<threads>   N sources on a rolled-up spiral and a wavy sheet
 // kind = direct or fmm (tolerance 1e-10), N = 1e3 ... 1e6, threads = 1, 2.
-// The direct sum at N > 1e5 is timed on an evenly strided subset of 1e10 / N targets (all N
-// sources); the pairs counted are those computed.
+// The direct sum at N > 3e4 is timed on an evenly strided subset of 1e9 / N targets (all N
+// sources; 0.16 s per call, so that the best of ten or more calls finds a quiet moment on the
+// shared cores); the pairs counted are those computed.
 //
 // Counters (from the best of the iterations: the cores are shared with other work, so the
 // best time is the one least disturbed; the time column is the mean):
@@ -148,8 +149,8 @@ double largest_delta(const std::vector<double>& a, const std::vector<double>& b)
 
 void bench_sum(benchmark::State& state, bool wake, bool fmm, std::size_t n, int threads) {
     const Cloud& c = cloud(wake, n);
-    // The direct sum at large N: 1e10 pairs per call on a strided subset of targets.
-    const std::size_t nt = fmm ? n : std::min<std::size_t>(n, 10'000'000'000ull / n);
+    // The direct sum at large N: 1e9 pairs per call on a strided subset of targets.
+    const std::size_t nt = fmm ? n : std::min<std::size_t>(n, 1'000'000'000ull / n);
     const std::size_t stride = n / nt;
     std::vector<double> tr(nt), ti(nt), out_re(nt), out_im(nt);
     for (std::size_t k = 0; k < nt; ++k) tr[k] = c.re[k * stride], ti[k] = c.im[k * stride];
@@ -195,15 +196,14 @@ void bench_sum(benchmark::State& state, bool wake, bool fmm, std::size_t n, int 
     }
 }
 
-// Iterations so that a case takes about a second of kernel time (3 to 50).
+// Iterations so that a case takes about two seconds of kernel time (10 to 50).
 benchmark::IterationCount iterations(bool fmm, std::size_t n, int threads) {
-    const double pairs =
-        fmm ? 0.0
-            : static_cast<double>(std::min<std::size_t>(n, 10'000'000'000ull / n)) *
-                  static_cast<double>(n);
+    const double pairs = fmm ? 0.0
+                             : static_cast<double>(std::min<std::size_t>(n, 1'000'000'000ull / n)) *
+                                   static_cast<double>(n);
     const double est = fmm ? static_cast<double>(n) * 0.6e-6 : pairs / 6.0e9;
     const double per = est / threads;
-    return static_cast<benchmark::IterationCount>(std::clamp(1.0 / per, 3.0, 50.0));
+    return static_cast<benchmark::IterationCount>(std::clamp(2.0 / per, 10.0, 50.0));
 }
 
 const int k_registered = [] {
