@@ -23,6 +23,7 @@
 #include <stdexcept>
 #include <string_view>
 #include <unordered_map>
+#include <variant>
 
 namespace wakesweep::io {
 
@@ -171,6 +172,23 @@ std::string format_real(double value) {
 // Maps
 // ---------------------------------------------------------------------------------------------
 
+// Levenshtein distance, for "did you mean" hints among a few allowed keys.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+    std::vector<std::size_t> row(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+        std::size_t diagonal = row[0];
+        row[0] = i;
+        for (std::size_t j = 1; j <= b.size(); ++j) {
+            const std::size_t up = row[j];
+            row[j] =
+                std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+            diagonal = up;
+        }
+    }
+    return row[b.size()];
+}
+
 struct Entry {
     std::string name;
     YAML::Node key;
@@ -199,10 +217,12 @@ std::vector<Entry> entries(const YAML::Node& map, const std::string& file, const
                  "each key at most once in a map");
         if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
             std::string hint;
+            std::size_t best = 3; // at most two edits away
             for (const std::string& a : allowed)
-                if (lower(a).find(lower(name)) != std::string::npos ||
-                    lower(name).find(lower(a)) != std::string::npos)
+                if (const std::size_t d = edit_distance(lower(name), lower(a)); d < best) {
+                    best = d;
                     hint = fmt::format(" (did you mean '{}'?)", a);
+                }
             fail(file, key.Mark(), fmt::format("unknown key '{}' in {}{}", name, where, hint),
                  expected);
         }
@@ -222,8 +242,30 @@ const Entry* find(const std::vector<Entry>& list, std::string_view name) {
 // ---------------------------------------------------------------------------------------------
 
 // A value a level sets: written in the file, or generated.
+// Where a value sits in the study document: map keys and list positions from the root.
+using Path = std::vector<std::variant<std::string, std::size_t>>;
+
+Path extend(Path path, std::variant<std::string, std::size_t> step) {
+    path.push_back(std::move(step));
+    return path;
+}
+
+// The node at `path` of a document (every step exists: the path was taken from that text).
+YAML::Node at_path(const YAML::Node& root, const Path& path) {
+    YAML::Node node = root;
+    for (const auto& step : path) {
+        const YAML::Node& parent = node;
+        const YAML::Node child = std::holds_alternative<std::string>(step)
+                                     ? parent[std::get<std::string>(step)]
+                                     : parent[std::get<std::size_t>(step)];
+        node.reset(child);
+    }
+    return node;
+}
+
 struct ValueRef {
     YAML::Node node;       // the value node (a file node keeps its position)
+    Path path;             // its place in the document; empty for a generated value
     YAML::Mark key_mark;   // position of the swept key
     YAML::Mark origin;     // where a rejected generated value points (the generator)
     std::string generated; // "" for a written value, else what made it ("value 3 of linspace")
@@ -265,7 +307,11 @@ class SweepReader {
     void check_key(const Entry& e) {
         const std::string& key = e.name;
         if (!is_case_key(key)) {
-            const std::optional<std::string> near = closest_case_key(key);
+            std::optional<std::string> near = closest_case_key(key);
+            for (const std::string& k : case_keys()) // "flow.u_infinity" -> "flow.u_inf"
+                if (!near && key.size() > k.size() && key.starts_with(k) &&
+                    k.find('.') != std::string::npos)
+                    near = k;
             std::string problem = fmt::format("unknown case key '{}'", key);
             if (near)
                 problem += fmt::format(" (did you mean '{}'?)", *near);
@@ -288,13 +334,14 @@ class SweepReader {
     }
 
     std::size_t add_value(YAML::Node node, const YAML::Mark& key_mark, const YAML::Mark& origin,
-                          std::string generated) {
-        m_values.push_back({std::move(node), key_mark, origin, std::move(generated)});
+                          std::string generated, Path path = {}) {
+        m_values.push_back(
+            {std::move(node), std::move(path), key_mark, origin, std::move(generated)});
         return m_values.size() - 1;
     }
 
     // The values of one key: a list, or a generator map.
-    std::vector<std::size_t> read_values(const Entry& e) {
+    std::vector<std::size_t> read_values(const Entry& e, const Path& where) {
         const YAML::Node& spec = e.value;
         const std::string expected =
             "a list of values or a generator such as {linspace: [start, stop, num]}";
@@ -302,8 +349,10 @@ class SweepReader {
         if (spec.IsSequence()) {
             if (spec.size() == 0)
                 fail(m_file, spec.Mark(), fmt::format("'{}' has no values", e.name), expected);
+            std::size_t position_in_list = 0;
             for (const auto& item : spec)
-                out.push_back(add_value(item, e.key.Mark(), item.Mark(), ""));
+                out.push_back(add_value(item, e.key.Mark(), item.Mark(), "",
+                                        extend(where, position_in_list++)));
             return out;
         }
         if (!spec.IsMap())
@@ -367,9 +416,9 @@ class SweepReader {
                  "arguments " + args_expected + " giving at least one value");
         }
         for (std::size_t i = 0; i < texts.size(); ++i)
-            out.push_back(add_value(YAML::Node(texts[i]), e.key.Mark(), spec.Mark(),
-                                    fmt::format("value {} = {} of {} at {}", i, texts[i], g.name,
-                                                position(spec.Mark()))));
+            out.push_back(
+                add_value(YAML::Node(texts[i]), e.key.Mark(), spec.Mark(),
+                          fmt::format("value {} of {} at {}", i, g.name, position(spec.Mark()))));
         return out;
     }
 
@@ -388,14 +437,14 @@ class SweepReader {
             study::Factor factor;
             factor.kind = study::FactorKind::grid;
             factor.label = e.name;
-            for (const std::size_t v : read_values(e))
+            for (const std::size_t v : read_values(e, {"sweep", "grid", e.name}))
                 factor.levels.push_back(study::Level{{study::Setting{e.name, v}}});
             m_lines.push_back(fmt::format("grid {}: {} values", e.name, factor.levels.size()));
             m_design.factors.push_back(std::move(factor));
         }
     }
 
-    void read_zip_group(const YAML::Node& group, const YAML::Mark& at) {
+    void read_zip_group(const YAML::Node& group, const YAML::Mark& at, const Path& where) {
         const std::string expected =
             "a map of dotted case keys to lists of one length, e.g. {a.b: [1, 2], c.d: [3, 4]}";
         if (!group.IsMap() || group.size() == 0)
@@ -413,7 +462,7 @@ class SweepReader {
         YAML::Mark first_mark;
         for (const Entry& e : entries(group, m_file, "zip", {})) {
             check_key(e);
-            const std::vector<std::size_t> values = read_values(e);
+            const std::vector<std::size_t> values = read_values(e, extend(where, e.name));
             if (keys.empty()) {
                 length = values.size();
                 first_key = e.name;
@@ -438,10 +487,12 @@ class SweepReader {
             if (zip.value.size() == 0)
                 fail(m_file, zip.value.Mark(), "zip is an empty list",
                      "a zip group (a map of keys to lists) or a list of them");
-            for (const auto& group : zip.value) read_zip_group(group, group.Mark());
+            std::size_t g = 0;
+            for (const auto& group : zip.value)
+                read_zip_group(group, group.Mark(), {"sweep", "zip", g++});
             return;
         }
-        read_zip_group(zip.value, zip.key.Mark());
+        read_zip_group(zip.value, zip.key.Mark(), {"sweep", "zip"});
     }
 
     void read_list(const Entry& list) {
@@ -459,6 +510,7 @@ class SweepReader {
         factor.kind = study::FactorKind::list;
         factor.label = "list";
         std::set<std::string> keys;
+        std::size_t entry = 0;
         for (const auto& item : list.value) {
             if (!item.IsMap() || item.size() == 0)
                 fail(m_file, item.Mark(),
@@ -477,8 +529,10 @@ class SweepReader {
                     fail(m_file, e.key.Mark(), fmt::format("'{}' has no value", e.name),
                          "a value for every key of a list case");
                 level.settings.push_back(
-                    study::Setting{e.name, add_value(e.value, e.key.Mark(), e.value.Mark(), "")});
+                    study::Setting{e.name, add_value(e.value, e.key.Mark(), e.value.Mark(), "",
+                                                     Path{"sweep", "list", entry, e.name})});
             }
+            ++entry;
             factor.levels.push_back(std::move(level));
         }
         std::vector<std::string> key_list(keys.begin(), keys.end());
@@ -550,8 +604,8 @@ class SweepReader {
                 const std::string text = format_real(value);
                 level.settings.push_back(study::Setting{
                     dims[d].key, add_value(YAML::Node(text), dims[d].key_mark, dims[d].origin,
-                                           fmt::format("lhs sample {} = {} in the bounds at {}", i,
-                                                       text, position(dims[d].origin)))});
+                                           fmt::format("lhs sample {} within the bounds at {}", i,
+                                                       position(dims[d].origin)))});
             }
             factor.levels.push_back(std::move(level));
         }
@@ -670,12 +724,17 @@ Study parse_study_text(const std::string& text, const std::string& filename) {
         const std::vector<study::Setting> settings = study::case_settings(design, k);
         // A fresh tree per case (YAML::Clone would reset the positions), so that each case
         // sees only its own overrides and every error points into the file.
+        // The written values are taken from the same fresh tree: a node of another document
+        // would make yaml-cpp merge that document's whole memory into this one, per case.
         const YAML::Node fresh_root = YAML::Load(text);
         YAML::Node base = fresh_root["base"];
         if (!base.IsDefined()) base = YAML::Node();
         for (const study::Setting& s : settings) {
+            const ValueRef& ref = values[s.value];
             try {
-                apply_override(base, s.key, values[s.value].node);
+                apply_override(base, s.key,
+                               ref.path.empty() ? YAML::Node(ref.node.Scalar())
+                                                : at_path(fresh_root, ref.path));
             } catch (const std::invalid_argument& e) {
                 fail(filename, values[s.value].key_mark, e.what(),
                      "base to have maps where the swept key's groups are");
@@ -687,7 +746,7 @@ Study parse_study_text(const std::string& text, const std::string& filename) {
             c.spec = parse_case(base, filename);
         } catch (const InputError& e) {
             const std::string where =
-                fmt::format(" (in case #{} of the sweep: {})", k, settings_text(settings, values));
+                fmt::format("in case #{} of the sweep: {}", k, settings_text(settings, values));
             if (e.line() == 0) { // a generated value: point at its generator
                 const ValueRef* culprit = nullptr;
                 for (const study::Setting& s : settings)
@@ -701,10 +760,11 @@ Study parse_study_text(const std::string& text, const std::string& filename) {
                     const YAML::Mark& m = culprit->origin;
                     throw InputError(
                         filename, m.is_null() ? 0 : m.line + 1, m.is_null() ? 0 : m.column + 1,
-                        e.problem() + " (" + culprit->generated + ")" + where, e.expected());
+                        e.problem() + " (" + culprit->generated + ", " + where + ")", e.expected());
                 }
             }
-            throw InputError(e.file(), e.line(), e.column(), e.problem() + where, e.expected());
+            throw InputError(e.file(), e.line(), e.column(), e.problem() + " (" + where + ")",
+                             e.expected());
         }
         const Parameters parameters = canonical_parameters(c.spec);
         c.id = study::case_hash(parameters);

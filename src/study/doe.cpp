@@ -93,6 +93,9 @@ std::vector<std::int64_t> range_integers(std::int64_t start, std::int64_t stop, 
                           : static_cast<std::uint64_t>(start) - static_cast<std::uint64_t>(stop);
     const std::uint64_t stride =
         step > 0 ? static_cast<std::uint64_t>(step) : 0 - static_cast<std::uint64_t>(step);
+    if (span / stride >= k_max_generated) // before the + 1, which could wrap around
+        throw std::invalid_argument("at most " + std::to_string(k_max_generated) +
+                                    " values may be generated");
     const std::uint64_t n = span / stride + 1;
     if (n > k_max_generated)
         throw std::invalid_argument("at most " + std::to_string(k_max_generated) +

@@ -1,0 +1,9 @@
+# expect: 9:7
+# message: a case of list must be a map, got '12.0' | expected a list of maps of dotted case keys to values, e.g. [{flow.u_inf: 10.0, section.mu: 0.05}]
+base:
+  flow: {u_inf: 10.0}
+  solver: {dt: 5.0e-3, t_end: 0.05}
+sweep:
+  list:
+    - {flow.u_inf: 10.0}
+    - 12.0

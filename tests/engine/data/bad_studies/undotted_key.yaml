@@ -1,0 +1,8 @@
+# expect: 8:5
+# message: unknown case key 'u_inf' (did you mean 'flow.u_inf'?) | expected a dotted key of the case schema (docs/study-file.md)
+base:
+  flow: {u_inf: 10.0}
+  solver: {dt: 5.0e-3, t_end: 0.05}
+sweep:
+  grid:
+    u_inf: [5.0, 6.0]

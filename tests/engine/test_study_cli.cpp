@@ -1,0 +1,471 @@
+// `wakesweep plan` and `wakesweep run` end to end, as child processes of the test: outputs
+// (study.yaml, cases/<id>.h5, study.h5, summary.csv), exit codes 0/1/2/3, resume (nothing
+// re-run, files untouched), --force, untrusted files (corrupt, another case's) re-run, a case
+// that cannot be written isolated, a diverging case kept, SIGTERM and SIGKILL of a running
+// study followed by a resume (every case exactly once, no corrupt file trusted), and the
+// index rebuilt from the case files. Cases are short (20-250 steps) to keep this fast.
+
+#include "wakesweep/io/case_writer.hpp"
+#include "wakesweep/io/hdf5.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace fs = std::filesystem;
+using namespace wakesweep;
+
+namespace {
+
+fs::path scratch(const std::string& name) {
+    const fs::path dir = fs::path(WAKESWEEP_BINARY_DIR) / "test-output" / "study_cli" / name;
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    return dir;
+}
+
+// The paper's section (sigma 0.1, mu 0.05, 12.5/2.5/5 Hz) released at 5 deg. u = 40 m/s is
+// beyond its divergence speed (24.8 m/s, docs/model.md) and trips the 8 deg divergence bound.
+std::string study_text(double t_end, double dt, const std::string& speeds) {
+    std::ostringstream s;
+    s << "study: {name: e2e, seed: 1}\n"
+         "base:\n"
+         "  section: {sigma: 0.1, mu: 0.05, f_x_hz: 12.5, f_z_hz: 2.5, f_alpha_hz: 5.0}\n"
+         "  flow: {u_inf: 10.0}\n"
+         "  motion:\n    type: aeroelastic\n    initial: {alpha_deg: 5.0}\n"
+         "  solver:\n    dt: "
+      << dt << "\n    t_end: " << t_end
+      << "\n    divergence: {max_alpha_deg: 8.0}\n"
+         "  output: {wake_every: 0}\n"
+         "sweep:\n  grid:\n    flow.u_inf: "
+      << speeds << "\n    section.mu: [0.05, 0.1]\n";
+    return s.str();
+}
+
+fs::path write_study(const fs::path& dir, const std::string& text) {
+    const fs::path p = dir / "study.yaml";
+    std::ofstream(p) << text;
+    return p;
+}
+
+struct Result {
+    int code = -1;
+    std::string output; // stdout and stderr
+};
+
+Result run_cli(const std::string& arguments) {
+    const fs::path log = fs::path(WAKESWEEP_BINARY_DIR) / "test-output" / "study_cli" /
+                         ("log-" + std::to_string(::getpid()) + ".txt");
+    const std::string command =
+        std::string("'") + WAKESWEEP_CLI + "' " + arguments + " > '" + log.string() + "' 2>&1";
+    const int status = std::system(command.c_str());
+    Result r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    std::ifstream in(log);
+    std::ostringstream text;
+    text << in.rdbuf();
+    r.output = text.str();
+    return r;
+}
+
+// A `wakesweep` child process (fork + exec), output to `log`.
+pid_t spawn(const std::vector<std::string>& arguments, const fs::path& log) {
+    std::vector<char*> argv;
+    std::string program = WAKESWEEP_CLI;
+    argv.push_back(program.data());
+    std::vector<std::string> copy = arguments;
+    for (std::string& a : copy) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+        const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        ::dup2(fd, 1);
+        ::dup2(fd, 2);
+        ::execv(program.c_str(), argv.data());
+        ::_exit(127);
+    }
+    return pid;
+}
+
+int wait_exit(pid_t pid) {
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    if (WIFEXITED(status)) return WEXITSTATUS(status);
+    if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+    return -1;
+}
+
+// Final case files (no .part) in DIR/cases.
+std::set<std::string> case_files(const fs::path& out) {
+    std::set<std::string> names;
+    if (!fs::exists(out / "cases")) return names;
+    for (const auto& e : fs::directory_iterator(out / "cases"))
+        if (e.path().extension() == ".h5") names.insert(e.path().filename().string());
+    return names;
+}
+
+// Inode of each final case file: a rewrite (.part renamed over it) changes it.
+std::map<std::string, ino_t> inodes(const fs::path& out) {
+    std::map<std::string, ino_t> m;
+    for (const std::string& name : case_files(out)) {
+        struct stat st {};
+        if (::stat((out / "cases" / name).c_str(), &st) == 0) m[name] = st.st_ino;
+    }
+    return m;
+}
+
+// summary.csv as rows of fields (RFC 4180 quotes), header first.
+std::vector<std::vector<std::string>> read_csv(const fs::path& path) {
+    std::ifstream in(path);
+    std::vector<std::vector<std::string>> rows;
+    std::vector<std::string> row;
+    std::string field;
+    bool quoted = false;
+    char c = 0;
+    while (in.get(c)) {
+        if (quoted) {
+            if (c == '"') {
+                if (in.peek() == '"') {
+                    field += '"';
+                    in.get(c);
+                } else {
+                    quoted = false;
+                }
+            } else {
+                field += c;
+            }
+        } else if (c == '"') {
+            quoted = true;
+        } else if (c == ',') {
+            row.push_back(field);
+            field.clear();
+        } else if (c == '\n') {
+            row.push_back(field);
+            field.clear();
+            rows.push_back(row);
+            row.clear();
+        } else {
+            field += c;
+        }
+    }
+    return rows;
+}
+
+std::size_t column(const std::vector<std::vector<std::string>>& csv, const std::string& name) {
+    for (std::size_t i = 0; i < csv.at(0).size(); ++i)
+        if (csv[0][i] == name) return i;
+    FAIL("no column " << name);
+    return 0;
+}
+
+std::map<std::string, std::string> statuses(const fs::path& out) {
+    const auto csv = read_csv(out / "summary.csv");
+    std::map<std::string, std::string> by_id;
+    const std::size_t id = column(csv, "id");
+    const std::size_t status = column(csv, "status");
+    for (std::size_t r = 1; r < csv.size(); ++r) by_id[csv[r][id]] = csv[r][status];
+    return by_id;
+}
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+bool final_status(const std::string& s) {
+    return s == "completed" || s == "diverged" || s == "failed";
+}
+
+} // namespace
+
+TEST_CASE("plan prints the cases and writes nothing; a bad study exits 2", "[cli][study]") {
+    const fs::path dir = scratch("plan");
+    const fs::path study = write_study(dir, study_text(0.05, 5e-3, "[5.0, 10.0, 40.0]"));
+    const Result plan = run_cli("plan '" + study.string() + "'");
+    CHECK(plan.code == 0);
+    CHECK(plan.output.find("6 cases") != std::string::npos);
+    CHECK(plan.output.find("grid flow.u_inf: 3 values") != std::string::npos);
+    CHECK(std::distance(fs::directory_iterator(dir), fs::directory_iterator()) == 1);
+
+    std::ofstream(dir / "bad.yaml") << "base: {}\nsweep:\n  grid: {flow.u_inf: [5.0, -1.0]}\n";
+    const Result bad_plan = run_cli("plan '" + (dir / "bad.yaml").string() + "'");
+    CHECK(bad_plan.code == 2);
+    CHECK(bad_plan.output.find("bad.yaml:3:28: error: flow.u_inf must be >= 0") !=
+          std::string::npos);
+    const Result bad_run =
+        run_cli("run '" + (dir / "bad.yaml").string() + "' -o '" + (dir / "out").string() + "'");
+    CHECK(bad_run.code == 2);
+    CHECK_FALSE(fs::exists(dir / "out")); // validated before anything is written
+}
+
+TEST_CASE("run writes the outputs; a second run resumes without re-running anything",
+          "[cli][study]") {
+    const fs::path dir = scratch("resume");
+    const fs::path study = write_study(dir, study_text(0.1, 5e-3, "[5.0, 10.0, 40.0]"));
+    const fs::path out = dir / "out";
+    const std::string args = "run '" + study.string() + "' -o '" + out.string() + "' -j 2";
+    const Result first = run_cli(args);
+    INFO(first.output);
+    REQUIRE(first.code == 0);
+    CHECK(fs::exists(out / "study.yaml"));
+    CHECK(fs::exists(out / "study.h5"));
+    CHECK(case_files(out).size() == 6);
+    const auto s = statuses(out);
+    REQUIRE(s.size() == 6);
+    std::size_t diverged = 0;
+    for (const auto& [id, status] : s) {
+        CHECK(case_files(out).count(id + ".h5") == 1);
+        CHECK((status == "completed" || status == "diverged"));
+        diverged += status == "diverged" ? 1 : 0;
+    }
+    CHECK(diverged == 2); // u = 40 m/s, both mass ratios: a physical outcome, exit code 0
+
+    // The case file carries the study attributes, metrics included.
+    const std::string first_file = *case_files(out).begin();
+    const io::CaseFileInfo info = io::read_case_info((out / "cases" / first_file).string());
+    REQUIRE(info.ok);
+    CHECK(info.strings.at("case_id") + ".h5" == first_file);
+    CHECK(info.strings.at("study") == "e2e");
+    CHECK(info.numbers.count("metrics.Hz_steady") == 1);
+    CHECK(info.numbers.count("wall_time") == 1);
+
+    const auto before = inodes(out);
+    const std::string csv_before = slurp(out / "summary.csv");
+    const Result second = run_cli(args);
+    INFO(second.output);
+    CHECK(second.code == 0);
+    CHECK(second.output.find("0 ran, 6 skipped") != std::string::npos);
+    CHECK(inodes(out) == before);                    // no file rewritten
+    CHECK(slurp(out / "summary.csv") == csv_before); // same index
+
+    // The index is rebuilt from the case files when missing.
+    fs::remove(out / "study.h5");
+    fs::remove(out / "summary.csv");
+    CHECK(run_cli(args).code == 0);
+    CHECK(slurp(out / "summary.csv") == csv_before);
+    {
+        const io::hdf5::File index = io::hdf5::File::open_read_only((out / "study.h5").string());
+        const std::vector<double> u = index.open_dataset("flow.u_inf").read<double>();
+        CHECK(u == std::vector<double>{5.0, 5.0, 10.0, 10.0, 40.0, 40.0});
+        CHECK(index.open_dataset("index").read<std::int64_t>() ==
+              std::vector<std::int64_t>{0, 1, 2, 3, 4, 5});
+        CHECK(index.open_dataset("Hz_steady").size() == 6);
+        CHECK(index.int64_attribute("cases") == 6);
+    }
+
+    // --force runs every case again.
+    CHECK(run_cli(args + " --force").code == 0);
+    for (const auto& [name, inode] : inodes(out)) CHECK(before.at(name) != inode);
+}
+
+TEST_CASE("a corrupt or foreign case file is not trusted and its case runs again", "[cli][study]") {
+    const fs::path dir = scratch("untrusted");
+    const fs::path study = write_study(dir, study_text(0.05, 5e-3, "[5.0, 10.0]"));
+    const fs::path out = dir / "out";
+    const std::string args = "run '" + study.string() + "' -o '" + out.string() + "' -j 2";
+    REQUIRE(run_cli(args).code == 0);
+    const std::set<std::string> files = case_files(out);
+    const std::vector<std::string> names(files.begin(), files.end());
+    REQUIRE(names.size() == 4);
+    // names[0]: truncated garbage; names[1]: a copy of another case's (valid) file.
+    std::ofstream(out / "cases" / names[0], std::ios::trunc) << "not an HDF5 file";
+    fs::copy_file(out / "cases" / names[2], out / "cases" / names[1],
+                  fs::copy_options::overwrite_existing);
+    const auto before = inodes(out);
+    const Result again = run_cli(args);
+    INFO(again.output);
+    CHECK(again.code == 0);
+    CHECK(again.output.find("2 ran, 2 skipped") != std::string::npos);
+    const auto after = inodes(out);
+    CHECK(after.at(names[0]) != before.at(names[0]));
+    CHECK(after.at(names[1]) != before.at(names[1]));
+    CHECK(after.at(names[2]) == before.at(names[2]));
+    CHECK(after.at(names[3]) == before.at(names[3]));
+    CHECK(io::read_case_info((out / "cases" / names[1]).string()).strings.at("case_hash") + ".h5" ==
+          names[1]);
+}
+
+TEST_CASE("a case whose file cannot be written fails alone; exit 1, then 0 once fixed",
+          "[cli][study]") {
+    const fs::path dir = scratch("isolated");
+    const fs::path study = write_study(dir, study_text(0.05, 5e-3, "[5.0, 10.0]"));
+    const fs::path out = dir / "out";
+    const std::string args = "run '" + study.string() + "' -o '" + out.string() + "' -j 2";
+    // Learn the ids, then block one case's .part path with a directory.
+    REQUIRE(run_cli(args).code == 0);
+    const std::set<std::string> files = case_files(out);
+    const std::vector<std::string> names(files.begin(), files.end());
+    const std::string victim = names[1].substr(0, names[1].size() - 3);
+    fs::remove_all(out);
+    fs::create_directories(out / "cases" / (victim + ".h5.part") / "blocker");
+    const Result blocked = run_cli(args);
+    INFO(blocked.output);
+    CHECK(blocked.code == 1);
+    const auto s = statuses(out);
+    CHECK(s.at(victim) == "failed");
+    for (const auto& [id, status] : s)
+        if (id != victim) CHECK(status == "completed");
+    const auto csv = read_csv(out / "summary.csv");
+    bool message_found = false;
+    for (std::size_t r = 1; r < csv.size(); ++r)
+        if (csv[r][column(csv, "id")] == victim)
+            message_found = csv[r][column(csv, "message")].find("cannot write the case file") !=
+                            std::string::npos;
+    CHECK(message_found);
+    CHECK(case_files(out).size() == 3);
+    fs::remove_all(out / "cases" / (victim + ".h5.part"));
+    const Result fixed = run_cli(args);
+    CHECK(fixed.code == 0);
+    CHECK(fixed.output.find("1 ran, 3 skipped") != std::string::npos);
+}
+
+namespace {
+
+// Starts a study of 12 cases of 250 steps on 2 threads, waits until `wanted` cases are
+// final, sends `signal`, and returns the exit code. Case files present then are recorded.
+int interrupt_study(const fs::path& dir, int signal, std::size_t wanted,
+                    std::map<std::string, ino_t>& final_at_signal) {
+    const fs::path study =
+        write_study(dir, study_text(1.0, 4e-3, "[6.0, 8.0, 10.0, 12.0, 14.0, 16.0]"));
+    const fs::path out = dir / "out";
+    const pid_t pid = spawn({"run", study.string(), "-o", out.string(), "-j", "2"},
+                            dir / ("run-" + std::to_string(signal) + ".log"));
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (case_files(out).size() < wanted && std::chrono::steady_clock::now() < deadline)
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    ::kill(pid, signal);
+    const int code = wait_exit(pid);
+    final_at_signal = inodes(out);
+    return code;
+}
+
+} // namespace
+
+TEST_CASE("SIGTERM stops a running study resumably (exit 3); the resume runs the rest once",
+          "[cli][study][signal]") {
+    const fs::path dir = scratch("sigterm");
+    const fs::path out = dir / "out";
+    std::map<std::string, ino_t> at_signal;
+    const int code = interrupt_study(dir, SIGTERM, 3, at_signal);
+    INFO(slurp(dir / "run-15.log"));
+    REQUIRE(code == 3);
+    REQUIRE(fs::exists(out / "summary.csv")); // the index is written on the way out
+    const auto s = statuses(out);
+    REQUIRE(s.size() == 12);
+    std::set<std::string> done_first;
+    std::size_t not_final = 0;
+    for (const auto& [id, status] : s) {
+        if (final_status(status)) {
+            done_first.insert(id + ".h5");
+            CHECK(at_signal.count(id + ".h5") == 1);
+        } else {
+            CHECK((status == "interrupted" || status == "pending"));
+            ++not_final;
+        }
+    }
+    CHECK(done_first.size() >= 3);
+    CHECK(not_final >= 1);
+    // Interrupted cases left a file with status interrupted (not final: they run again).
+    for (const auto& [id, status] : s)
+        if (status == "interrupted") {
+            const io::CaseFileInfo info =
+                io::read_case_info((out / "cases" / (id + ".h5")).string());
+            CHECK(info.ok);
+            CHECK(info.status == "interrupted");
+        }
+
+    const std::string args =
+        "run '" + (dir / "study.yaml").string() + "' -o '" + out.string() + "' -j 2";
+    const Result resume = run_cli(args);
+    INFO(resume.output);
+    CHECK(resume.code == 0);
+    CHECK(resume.output.find(std::to_string(not_final) + " ran, " +
+                             std::to_string(done_first.size()) + " skipped") != std::string::npos);
+    const auto after = inodes(out);
+    CHECK(after.size() == 12);
+    for (const std::string& name : done_first) CHECK(after.at(name) == at_signal.at(name));
+    for (const auto& [id, status] : statuses(out)) CHECK(final_status(status));
+}
+
+TEST_CASE("after SIGKILL no case file is trusted wrongly; the resume completes the study once",
+          "[cli][study][signal]") {
+    const fs::path dir = scratch("sigkill");
+    const fs::path out = dir / "out";
+    std::map<std::string, ino_t> at_signal;
+    const int code = interrupt_study(dir, SIGKILL, 4, at_signal);
+    CHECK(code == 128 + SIGKILL);
+    // Every final file a resume could trust is complete (the rename happens after the close).
+    std::set<std::string> trusted;
+    for (const auto& [name, inode] : at_signal) {
+        const io::CaseFileInfo info = io::read_case_info((out / "cases" / name).string());
+        CHECK(info.ok);
+        if (info.ok && final_status(info.status)) trusted.insert(name);
+    }
+    CHECK(trusted.size() >= 4);
+    const std::string args =
+        "run '" + (dir / "study.yaml").string() + "' -o '" + out.string() + "' -j 2";
+    const Result resume = run_cli(args);
+    INFO(resume.output);
+    CHECK(resume.code == 0);
+    CHECK(resume.output.find(std::to_string(12 - trusted.size()) + " ran, " +
+                             std::to_string(trusted.size()) + " skipped") != std::string::npos);
+    const auto after = inodes(out);
+    CHECK(after.size() == 12);
+    for (const std::string& name : trusted) CHECK(after.at(name) == at_signal.at(name));
+    const auto s = statuses(out);
+    CHECK(s.size() == 12);
+    for (const auto& [id, status] : s) CHECK(final_status(status));
+}
+
+TEST_CASE("the study index opens as netCDF-4 in xarray (netCDF4 and h5netcdf engines)",
+          "[cli][study][python]") {
+    if (std::system("/usr/bin/python3 -c 'import xarray, netCDF4' > /dev/null 2>&1") != 0) {
+        WARN("/usr/bin/python3 with xarray and netCDF4 not available: index check skipped");
+        return;
+    }
+    const fs::path dir = scratch("xarray");
+    const fs::path study = write_study(dir, study_text(0.05, 5e-3, "[5.0, 10.0, 40.0]"));
+    const fs::path out = dir / "out";
+    REQUIRE(run_cli("run '" + study.string() + "' -o '" + out.string() + "' -j 2").code == 0);
+    const fs::path script = dir / "check.py";
+    std::ofstream(script) << R"(import sys, importlib.util
+import numpy as np, pandas as pd, xarray as xr
+d = sys.argv[1]
+engines = ["netcdf4"] + (["h5netcdf"] if importlib.util.find_spec("h5netcdf") else [])
+csv = pd.read_csv(d + "/summary.csv", float_precision="round_trip")
+for engine in engines:
+    ds = xr.open_dataset(d + "/study.h5", engine=engine)
+    assert ds.sizes["case"] == 6, ds.sizes
+    assert list(ds["status"].values) == list(csv["status"]), (ds["status"].values, csv["status"])
+    assert list(ds["id"].values) == list(csv["id"])
+    assert np.array_equal(ds["flow.u_inf"].values, csv["flow.u_inf"].values)
+    assert ds["wall_time"].attrs["units"] == "s"
+    assert ds.attrs["study"] == "e2e"
+    df = ds.to_dataframe()
+    assert len(df) == 6 and "Hz_steady" in df.columns
+    assert np.allclose(df["Hz_steady"].values, csv["Hz_steady"].values, rtol=0, atol=0, equal_nan=True)
+print("ok")
+)";
+    const std::string command = "/usr/bin/python3 '" + script.string() + "' '" + out.string() +
+                                "' > '" + (dir / "py.log").string() + "' 2>&1";
+    const int status = std::system(command.c_str());
+    INFO(slurp(dir / "py.log"));
+    CHECK(status == 0);
+}
