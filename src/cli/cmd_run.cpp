@@ -212,6 +212,9 @@ int run_command(const RunArgs& args) {
                            report.failed, report.failed == 1 ? "" : "s");
             std::fflush(stdout);
         }
+        // Nobody leaves before the index is written: mpirun ends the whole job as soon as one
+        // rank exits with a non-zero code (3 after a stop).
+        if (distributed) farm->broadcast(std::string());
         if (report.interrupted) return cli::k_exit_interrupted;
         if (report.failed > 0) return cli::k_exit_failed;
         return cli::k_exit_ok;
