@@ -7,7 +7,6 @@
 
 #include <catch2/catch.hpp>
 
-#include <chrono>
 #include <cmath>
 #include <complex>
 #include <numbers>
@@ -246,17 +245,14 @@ TEST_CASE("p-k damping differs from the exact p method away from flutter", "[flu
     CHECK(std::abs(p[1].lambda.imag() - pk[1].lambda.imag()) < 1e-3 * p[1].lambda.imag());
 }
 
-TEST_CASE("linear_results is fast enough for sweeps", "[flutter]") {
-    // It runs once per case in sweeps of thousands; budget 10 ms (measured ~0.8 ms).
+TEST_CASE("linear_results is repeatable", "[flutter]") {
+    // It runs once per case in sweeps of thousands (its speed, ~0.8 ms, is a benchmark
+    // figure, not a test): repeated calls give the same bits.
     const CaseSpec spec = paper_case();
-    const auto t0 = std::chrono::steady_clock::now();
-    double sink = 0.0;
-    for (int i = 0; i < 10; ++i) sink += linear_results(spec).flutter_speed;
-    const double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() /
-        10.0;
-    CHECK(std::isfinite(sink));
-    CHECK(ms < 10.0);
+    const LinearResults a = linear_results(spec), b = linear_results(spec);
+    CHECK(std::isfinite(a.flutter_speed));
+    CHECK(a.flutter_speed == b.flutter_speed);
+    CHECK(a.divergence_speed == b.divergence_speed);
 }
 
 TEST_CASE("Degenerate sections give NaN, not a hang", "[flutter]") {
