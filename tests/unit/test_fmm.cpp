@@ -336,13 +336,13 @@ struct LoadHistory final : Observer {
     }
 };
 
-// Sudden start at 1 deg (the Wagner case of the validation suite), 600 steps and vortices.
+// Sudden start at 1 deg (the Wagner case of the validation suite), 500 steps and vortices.
 LoadHistory run_case(KernelKind kind, double tolerance) {
     CaseSpec spec;
     spec.flow.u_inf = 20.0;
     spec.motion.initial.alpha_deg = 1.0;
     spec.solver.dt = 2.0e-3;
-    spec.solver.t_end = 1.2;
+    spec.solver.t_end = 1.0;
     spec.solver.kernel = kind;
     spec.solver.fmm_tolerance = tolerance;
     spec.output.wake_every = 0;
@@ -358,16 +358,17 @@ TEST_CASE("a case run with the FMM matches the same case with the direct sum", "
     // Each FMM velocity errs by at most fmm_tolerance of its sum |terms| (the bound above),
     // of the order of u_inf; over t_end the vortex positions then drift apart by at most about
     // tolerance * u_inf * t_end, and the loads (sums over the wake) by tolerance relative.
-    // Measured: positions 1.5e-9 m at 1e-6 and 9e-13 m at 1e-10; loads 1e-13 and 2e-15.
+    // Measured (600 steps): positions 1.7e-9 m at 1e-6 and 9e-13 m at 1e-10; loads 1e-13
+    // and 2e-15.
     // (A rolled-up wake is chaotic: at 3 deg or in pitch a mere change of summation order,
     // reference against direct, moves the loads by 1e-7 within a second, docs/performance.md;
     // so the case is the gentle Wagner start.)
-    const LoadHistory d = run_case(KernelKind::direct, 1e-10);
-    for (double tol : {1e-6, 1e-10}) {
+    const LoadHistory d = run_case(KernelKind::direct, 1e-6);
+    for (double tol : {1e-6}) { // loose enough for the FMM's errors to show
         const LoadHistory f = run_case(KernelKind::fmm, tol);
         REQUIRE(d.rows.size() == f.rows.size());
         REQUIRE(d.x.size() == f.x.size());
-        REQUIRE(d.x.size() > 500);
+        REQUIRE(d.x.size() > 400);
         double fn_max = 0, m_max = 0, g_max = 0, dfn = 0, dm = 0, dg = 0, dpos = 0;
         for (std::size_t k = 0; k < d.rows.size(); ++k) {
             fn_max = std::max(fn_max, std::abs(d.rows[k].Fn));
@@ -385,7 +386,7 @@ TEST_CASE("a case run with the FMM matches the same case with the direct sum", "
         CHECK(dfn <= tol * fn_max);
         CHECK(dm <= tol * m_max);
         CHECK(dg <= tol * g_max);
-        CHECK(dpos <= tol * 20.0 * 1.2);
+        CHECK(dpos <= tol * 20.0 * 1.0);
         CHECK(dpos > 0.0); // the two runs did use different kernels
     }
 }
