@@ -19,6 +19,15 @@ std::size_t pad(std::size_t p) {
     return (p + k_lanes - 1) / k_lanes * k_lanes;
 }
 
+// resize with geometric growth of the capacity. The two sums of a model stage alternate
+// between sizes 2n and n, and std::vector grows from the current size: a plain resize then
+// reallocated (and the kernel faulted in fresh pages) at every call as n grew.
+template <class V>
+void size_to(V& v, std::size_t n) {
+    if (v.capacity() < n) v.reserve(std::max(n, 2 * v.capacity()));
+    v.resize(n);
+}
+
 struct BuildPoint {
     double x, y, g;
     std::uint32_t index;
@@ -118,7 +127,7 @@ void build_node(Tree& t, BuildScratch& w, std::size_t a, std::size_t level_begin
 void build_tree(Tree& t, BuildScratch& w, PointsView v, const double* gamma,
                 std::size_t leaf_size) {
     const std::size_t n = v.n;
-    w.pts.resize(n), w.tmp.resize(n), w.code.resize(n);
+    size_to(w.pts, n), size_to(w.tmp, n), size_to(w.code, n);
     for (std::size_t i = 0; i < n; ++i)
         w.pts[i] = {v.re[i], v.im[i], gamma != nullptr ? gamma[i] : 0.0,
                     static_cast<std::uint32_t>(i)};
@@ -128,7 +137,7 @@ void build_tree(Tree& t, BuildScratch& w, PointsView v, const double* gamma,
     for (int depth = 0;; ++depth) {
         const std::size_t lb = t.level[t.level.size() - 2], le = t.level.back();
         if (lb == le) break;
-        w.split.resize(le - lb);
+        size_to(w.split, le - lb);
         for (std::size_t a = lb; a < le; ++a) build_node(t, w, a, lb, depth, leaf_size);
         for (std::size_t a = lb; a < le; ++a) {
             const auto& s = w.split[a - lb];
@@ -142,8 +151,8 @@ void build_tree(Tree& t, BuildScratch& w, PointsView v, const double* gamma,
         t.level.push_back(t.nodes());
     }
     t.level.pop_back(); // the last (empty) level
-    t.x.resize(n), t.y.resize(n), t.index.resize(n);
-    if (gamma != nullptr) t.g.resize(n);
+    size_to(t.x, n), size_to(t.y, n), size_to(t.index, n);
+    if (gamma != nullptr) size_to(t.g, n);
     for (std::size_t k = 0; k < n; ++k) {
         t.x[k] = w.pts[k].x, t.y[k] = w.pts[k].y, t.index[k] = w.pts[k].index;
         if (gamma != nullptr) t.g[k] = w.pts[k].g;
@@ -480,8 +489,8 @@ void Evaluation::up_subtree(std::size_t b) {
 
 void Evaluation::upward() {
     const std::size_t ns = m_src.nodes();
-    m_w.m_re.resize(ns * m_stride);
-    m_w.m_im.resize(ns * m_stride);
+    size_to(m_w.m_re, ns * m_stride);
+    size_to(m_w.m_im, ns * m_stride);
     const auto& roots = m_w.src_work.roots;
     const auto& top = m_w.src_work.top;
     const std::int64_t count = static_cast<std::int64_t>(roots.size());
@@ -635,12 +644,13 @@ void Evaluation::down_subtree(std::size_t a, Scratch& s) {
 void Evaluation::downward() {
     const Tree& T = m_tgt;
     const std::size_t nt = T.nodes();
-    m_w.l_re.resize(nt * m_stride);
-    m_w.l_im.resize(nt * m_stride);
-    m_w.down.resize(nt);
-    m_w.local_terms.assign(nt, 0);
-    m_w.out_re.resize(T.x.size());
-    m_w.out_im.resize(T.x.size());
+    size_to(m_w.l_re, nt * m_stride);
+    size_to(m_w.l_im, nt * m_stride);
+    // Never shrunk: the lists keep their capacity from call to call (no allocation churn).
+    if (m_w.down.size() < nt) m_w.down.resize(nt);
+    size_to(m_w.local_terms, nt); // each node sets its own
+    size_to(m_w.out_re, T.x.size());
+    size_to(m_w.out_im, T.x.size());
     m_w.scratch.resize(static_cast<std::size_t>(m_threads));
     for (Scratch& s : m_w.scratch) s.m2l = s.m2l_terms = s.near_pairs = 0;
     for (const std::uint32_t a : m_w.tgt_work.top) down_node(a, m_w.scratch[0]);
@@ -671,9 +681,9 @@ void fmm_cauchy_sum(PointsView targets, PointsView sources, const double* gamma,
         std::fill_n(out_im, targets.n, 0.0);
         return;
     }
-    FmmWorkspace local;
-    FmmWorkspace& ws = workspace != nullptr ? *workspace : local;
-    FmmWorkspace::Impl& w = ws.impl();
+    std::unique_ptr<FmmWorkspace> local;
+    if (workspace == nullptr) local = std::make_unique<FmmWorkspace>();
+    FmmWorkspace::Impl& w = (workspace != nullptr ? *workspace : *local).impl();
     const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
     const bool parallel = threads > 1 && targets.n + sources.n > 4000;
     const std::size_t leaf = std::max<std::size_t>(options.leaf_size, 1);
