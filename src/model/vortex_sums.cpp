@@ -151,9 +151,10 @@ void cauchy_sum(PointsView targets, PointsView sources, const double* gamma, dou
     const std::size_t nt = targets.n, ns = sources.n;
     if (nt == 0) return;
     const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
-    // A parallel region costs microseconds (more when the cores are shared with other cases):
-    // below ~4e6 pairs (about 1 ms of work) one thread is faster.
-    const bool parallel = threads > 1 && nt * ns > 4000000;
+    // A parallel region costs a few microseconds on idle cores: from 5e5 pairs (80 us of work)
+    // on two threads are faster (N = 1000: 6.5 -> 12.5 G pairs/s). On cores shared with other
+    // work every region may wait for a descheduled thread: run such cases with threads: 1.
+    const bool parallel = threads > 1 && nt * ns >= 500000;
     // Tiles are multiples of k_group; smaller ones when there are few targets, so that every
     // thread gets several. The tile size changes nothing in the results (see tile_sum).
     const std::size_t want =
