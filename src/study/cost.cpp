@@ -5,10 +5,14 @@
 namespace wakesweep::study {
 
 namespace {
-// Fitted on 2-core Debian 12 (g++ 12 -O3, 1 kernel thread), see bench/bench_study.sh.
-constexpr double k_c0 = 0.01;   // start-up and file [s]
-constexpr double k_c1 = 5.0e-5; // per step [s]
-constexpr double k_c3 = 4.5e-9; // per vortex pair and step [s]
+// Fitted to the paper's section at dt = 1e-3..2e-3 on the shared 2-core machine: 200 to
+// 1200-step cases one at a time (free and flat wake), and the default study's 1000- and
+// 2000-step cases two at a time (-j 2, where they share the caches and run ~1.5x slower);
+// within about 30 % of both, which is what ranking and ETAs need.
+constexpr double k_c0 = 2.0e-3;      // start-up of a case [s]
+constexpr double k_c2_free = 7.0e-7; // per step and vortex, free wake [s]
+constexpr double k_c3_free = 5.5e-9; // per vortex pair and step, free wake [s]
+constexpr double k_c2_flat = 0.9e-6; // per step and vortex, flat wake [s]
 } // namespace
 
 std::int64_t expected_steps(const model::CaseSpec& spec) {
@@ -18,7 +22,8 @@ std::int64_t expected_steps(const model::CaseSpec& spec) {
 
 double expected_cost(const model::CaseSpec& spec) {
     const auto n = static_cast<double>(expected_steps(spec));
-    return k_c0 + k_c1 * n + k_c3 * n * n * n / 3.0;
+    if (spec.solver.wake == model::WakeModel::flat) return k_c0 + k_c2_flat * n * n;
+    return k_c0 + k_c2_free * n * n + k_c3_free * n * n * n / 3.0;
 }
 
 } // namespace wakesweep::study
