@@ -61,7 +61,7 @@ class ProgressPrinter {
             std::string bar(filled, '#');
             bar.resize(k_width, '.');
             fmt::print(stderr,
-                       "\r[{}] {}/{}  done {}  diverged {}  failed {}  running {}  ETA {}   ", bar,
+                       "\r[{}] {}/{}  completed {}  diverged {}  failed {}  running {}  ETA {}   ", bar,
                        ended, p.to_run, p.completed, p.diverged, p.failed, p.running,
                        duration_text(p.eta));
             if (p.final) fmt::print(stderr, "\n");

@@ -195,7 +195,7 @@ bool final_status(const std::string& s) {
 
 } // namespace
 
-TEST_CASE("plan prints the cases and writes nothing; a bad study exits 2", "[cli][study]") {
+TEST_CASE("plan prints the cases and writes nothing, a bad study exits 2", "[cli][study]") {
     const fs::path dir = scratch("plan");
     const fs::path study = write_study(dir, study_text(0.05, 5e-3, "[5.0, 10.0, 40.0]"));
     const Result plan = run_cli("plan '" + study.string() + "'");
@@ -215,7 +215,7 @@ TEST_CASE("plan prints the cases and writes nothing; a bad study exits 2", "[cli
     CHECK_FALSE(fs::exists(dir / "out")); // validated before anything is written
 }
 
-TEST_CASE("run writes the outputs; a second run resumes without re-running anything",
+TEST_CASE("run writes the outputs, a second run resumes without re-running anything",
           "[cli][study]") {
     const fs::path dir = scratch("resume");
     const fs::path study = write_study(dir, study_text(0.1, 5e-3, "[5.0, 10.0, 40.0]"));
@@ -302,7 +302,7 @@ TEST_CASE("a corrupt or foreign case file is not trusted and its case runs again
           names[1]);
 }
 
-TEST_CASE("a case whose file cannot be written fails alone; exit 1, then 0 once fixed",
+TEST_CASE("a case whose file cannot be written fails alone, exit 1, then 0 once fixed",
           "[cli][study]") {
     const fs::path dir = scratch("isolated");
     const fs::path study = write_study(dir, study_text(0.05, 5e-3, "[5.0, 10.0]"));
@@ -358,7 +358,7 @@ int interrupt_study(const fs::path& dir, int signal, std::size_t wanted,
 
 } // namespace
 
-TEST_CASE("SIGTERM stops a running study resumably (exit 3); the resume runs the rest once",
+TEST_CASE("SIGTERM stops a running study resumably (exit 3), the resume runs the rest once",
           "[cli][study][signal]") {
     const fs::path dir = scratch("sigterm");
     const fs::path out = dir / "out";
@@ -404,7 +404,7 @@ TEST_CASE("SIGTERM stops a running study resumably (exit 3); the resume runs the
     for (const auto& [id, status] : statuses(out)) CHECK(final_status(status));
 }
 
-TEST_CASE("after SIGKILL no case file is trusted wrongly; the resume completes the study once",
+TEST_CASE("after SIGKILL no case file is trusted wrongly, the resume completes the study once",
           "[cli][study][signal]") {
     const fs::path dir = scratch("sigkill");
     const fs::path out = dir / "out";

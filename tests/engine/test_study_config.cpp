@@ -77,7 +77,7 @@ TEST_CASE("grid: cartesian product, the last key fastest", "[io][study_config]")
     CHECK(s.seed == 3);
 }
 
-TEST_CASE("zip advances together; several zip groups multiply", "[io][study_config]") {
+TEST_CASE("zip advances together, several zip groups multiply", "[io][study_config]") {
     const io::Study one = parse("  zip:\n    motion.initial.alpha_deg: [2.0, 5.0]\n"
                                 "    section.equilibrium.alpha_deg: [2.0, 5.0]\n");
     REQUIRE(one.cases.size() == 2);

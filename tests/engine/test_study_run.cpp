@@ -248,7 +248,7 @@ TEST_CASE("a stop interrupts running cases and hands out no more", "[study][runn
     CHECK(pending == n - 2);
 }
 
-TEST_CASE("a case that throws is recorded as failed; the others run", "[study][runner]") {
+TEST_CASE("a case that throws is recorded as failed, the others run", "[study][runner]") {
     FakeStore fake(6);
     fake.behaviour = [](std::size_t i, const std::atomic<bool>&) -> study::CaseResult {
         if (i == 2) throw std::runtime_error("disk on fire");
