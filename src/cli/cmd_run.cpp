@@ -61,8 +61,8 @@ class ProgressPrinter {
             std::string bar(filled, '#');
             bar.resize(k_width, '.');
             fmt::print(stderr,
-                       "\r[{}] {}/{}  completed {}  diverged {}  failed {}  running {}  ETA {}   ", bar,
-                       ended, p.to_run, p.completed, p.diverged, p.failed, p.running,
+                       "\r[{}] {}/{}  completed {}  diverged {}  failed {}  running {}  ETA {}   ",
+                       bar, ended, p.to_run, p.completed, p.diverged, p.failed, p.running,
                        duration_text(p.eta));
             if (p.final) fmt::print(stderr, "\n");
         } else {
@@ -84,7 +84,9 @@ class ProgressPrinter {
 };
 
 void write_atomically(const fs::path& path, const std::string& text) {
-    const fs::path part = path.string() + "." + std::to_string(::getpid()) + ".part";
+    char host[256] = {};
+    if (::gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
+    const fs::path part = path.string() + "." + host + "." + std::to_string(::getpid()) + ".part";
     {
         std::ofstream out(part, std::ios::binary | std::ios::trunc);
         out << text;

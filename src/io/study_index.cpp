@@ -20,8 +20,11 @@ namespace wakesweep::io {
 
 namespace {
 
+// Unique among concurrent writers of one directory, on one host or several (shard jobs).
 std::string unique_part(const std::string& path) {
-    return fmt::format("{}.{}.part", path, static_cast<long>(::getpid()));
+    char host[256] = {};
+    if (::gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
+    return fmt::format("{}.{}.{}.part", path, host, static_cast<long>(::getpid()));
 }
 
 bool parse_number(const std::string& text, double& value) {
