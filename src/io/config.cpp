@@ -1,5 +1,7 @@
 #include "wakesweep/io/config.hpp"
 
+#include "yaml_messages.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -126,9 +128,7 @@ std::string join_key(const std::string& prefix, std::string_view name) {
 }
 
 std::string join_list(const std::vector<std::string>& items) {
-    std::string out;
-    for (const std::string& item : items) out += (out.empty() ? "" : ", ") + item;
-    return out;
+    return detail::join(items);
 }
 
 template <std::size_t N>
@@ -257,35 +257,9 @@ std::string did_you_mean(const std::optional<std::string>& suggestion) {
 // Errors
 // ---------------------------------------------------------------------------------------------
 
-[[noreturn]] void fail(const std::string& file, const YAML::Mark& mark, std::string problem,
-                       std::string expected) {
-    const int line = mark.is_null() ? 0 : mark.line + 1;
-    const int column = mark.is_null() ? 0 : mark.column + 1;
-    throw InputError(file, line, column, std::move(problem), std::move(expected));
-}
-
-std::string position(const YAML::Mark& mark) {
-    return mark.is_null() ? std::string("an unknown position")
-                          : fmt::format("{}:{}", mark.line + 1, mark.column + 1);
-}
-
-// What a node is, for "got ..." in messages.
-std::string describe(const YAML::Node& node) {
-    switch (node.Type()) {
-    case YAML::NodeType::Null:
-        return "no value";
-    case YAML::NodeType::Map:
-        return "a map";
-    case YAML::NodeType::Sequence:
-        return "a list";
-    case YAML::NodeType::Scalar:
-        if (node.Tag() == "!") return fmt::format("the quoted string '{}'", node.Scalar());
-        return fmt::format("'{}'", node.Scalar());
-    case YAML::NodeType::Undefined:
-        break;
-    }
-    return "nothing";
-}
+using detail::describe;
+using detail::fail;
+using detail::position;
 
 // ---------------------------------------------------------------------------------------------
 // Scalars

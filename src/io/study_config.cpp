@@ -1,5 +1,7 @@
 #include "wakesweep/io/study_config.hpp"
 
+#include "yaml_messages.hpp"
+
 #include "wakesweep/io/case_writer.hpp"
 #include "wakesweep/io/config.hpp"
 #include "wakesweep/study/case_id.hpp"
@@ -33,40 +35,10 @@ namespace {
 // Messages
 // ---------------------------------------------------------------------------------------------
 
-[[noreturn]] void fail(const std::string& file, const YAML::Mark& mark, std::string problem,
-                       std::string expected) {
-    const int line = mark.is_null() ? 0 : mark.line + 1;
-    const int column = mark.is_null() ? 0 : mark.column + 1;
-    throw InputError(file, line, column, std::move(problem), std::move(expected));
-}
-
-std::string position(const YAML::Mark& mark) {
-    return mark.is_null() ? std::string("an unknown position")
-                          : fmt::format("{}:{}", mark.line + 1, mark.column + 1);
-}
-
-std::string describe(const YAML::Node& node) {
-    switch (node.Type()) {
-    case YAML::NodeType::Null:
-        return "no value";
-    case YAML::NodeType::Map:
-        return "a map";
-    case YAML::NodeType::Sequence:
-        return "a list";
-    case YAML::NodeType::Scalar:
-        if (node.Tag() == "!") return fmt::format("the quoted string '{}'", node.Scalar());
-        return fmt::format("'{}'", node.Scalar());
-    case YAML::NodeType::Undefined:
-        break;
-    }
-    return "nothing";
-}
-
-std::string join(const std::vector<std::string>& items) {
-    std::string out;
-    for (const std::string& item : items) out += (out.empty() ? "" : ", ") + item;
-    return out;
-}
+using detail::describe;
+using detail::fail;
+using detail::join;
+using detail::position;
 
 // Short text of a value for messages and plans ("5.0", "[x, z]").
 std::string value_text(const YAML::Node& node) {
