@@ -5,10 +5,12 @@
 #include "wakesweep/io/study_config.hpp"
 #include "wakesweep/io/study_index.hpp"
 #include "wakesweep/study/cost.hpp"
+#include "wakesweep/study/flutter_search.hpp"
 #include "wakesweep/study/mpi_farm.hpp"
 #include "wakesweep/study/study_runner.hpp"
 
 #include <fmt/core.h>
+#include <fmt/ranges.h>
 
 #include <unistd.h>
 
@@ -21,6 +23,7 @@
 #include <fstream>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -96,6 +99,127 @@ void write_atomically(const fs::path& path, const std::string& text) {
     fs::rename(part, path);
 }
 
+// One sample per request, as text that every rank parses alike (hex floats are exact).
+std::string encode_samples(const std::vector<study::FlutterSample>& samples) {
+    std::string out;
+    for (const study::FlutterSample& x : samples)
+        out +=
+            fmt::format("{} {:a} {:a}\n", static_cast<int>(x.status), x.decay_rate, x.frequency_hz);
+    return out;
+}
+void decode_samples(const std::string& text, std::vector<study::FlutterSample>& samples) {
+    std::istringstream in(text);
+    for (study::FlutterSample& x : samples) {
+        int status = 0;
+        std::string decay, frequency;
+        in >> status >> decay >> frequency;
+        x.status = static_cast<model::CaseStatus>(status);
+        x.decay_rate = std::strtod(decay.c_str(), nullptr);
+        x.frequency_hz = std::strtod(frequency.c_str(), nullptr);
+    }
+}
+
+// The flutter search (study/flutter_search.hpp): rounds of evaluation cases run by `run_cases`,
+// then the index with the boundary. Collective under MPI: the root's samples are broadcast so
+// that every rank asks for the same next round.
+template <class RunCases>
+int run_flutter(const io::Study& s, const fs::path& dir, const RunCases& run_cases,
+                study::MpiFarm* farm) {
+    const bool root = farm == nullptr || farm->root();
+    const bool distributed = farm != nullptr && farm->size() > 1;
+    std::vector<io::StudyCase> evaluations;
+    std::vector<std::optional<study::CaseResult>> rows;
+    std::size_t failed = 0;
+    const study::FlutterRound round = [&](std::span<const study::FlutterRequest> requests)
+        -> std::optional<std::vector<study::FlutterSample>> {
+        std::vector<io::StudyCase> list;
+        for (const study::FlutterRequest& r : requests)
+            list.push_back(
+                io::flutter_evaluation(s, r.point, r.speed, evaluations.size() + list.size()));
+        if (root)
+            fmt::print("wakesweep run: flutter round: {} evaluation{} at u_inf = {} m/s\n",
+                       list.size(), list.size() == 1 ? "" : "s",
+                       fmt::join(
+                           [&] {
+                               std::vector<std::string> u;
+                               for (const study::FlutterRequest& r : requests)
+                                   u.push_back(fmt::format("{:.4g}", r.speed));
+                               return u;
+                           }(),
+                           ", "));
+        std::fflush(stdout);
+        const study::StudyRunReport report = run_cases(list);
+        std::vector<study::FlutterSample> samples(requests.size());
+        for (std::size_t i = 0; i < requests.size(); ++i) {
+            samples[i].speed = requests[i].speed;
+            if (root && report.rows[i])
+                samples[i] = study::flutter_sample(*report.rows[i], requests[i].speed);
+            else if (root)
+                samples[i].status = model::CaseStatus::interrupted;
+        }
+        if (distributed)
+            decode_samples(farm->broadcast(root ? encode_samples(samples) : ""), samples);
+        evaluations.insert(evaluations.end(), list.begin(), list.end());
+        if (root)
+            rows.insert(rows.end(), report.rows.begin(), report.rows.end());
+        else
+            rows.resize(evaluations.size());
+        failed += report.failed;
+        if (report.interrupted) return std::nullopt;
+        return samples;
+    };
+    const study::FlutterSearchReport search =
+        study::search_flutter(s.cases.size(), *s.flutter, round);
+
+    if (root) {
+        io::Study index = s;
+        index.swept_keys = io::flutter_evaluation_keys(s);
+        index.cases = evaluations;
+        const io::FlutterIndex boundary{&s, search.boundaries};
+        io::write_study_index(dir.string(), index, rows, &boundary);
+        std::size_t found = 0;
+        for (std::size_t p = 0; p < s.cases.size(); ++p) {
+            const study::FlutterBoundary& b = search.boundaries[p];
+            found += b.status == study::FlutterStatus::found ? 1 : 0;
+            const study::LinearOnset linear = study::linear_onset(s.cases[p].spec);
+            std::string where;
+            for (std::size_t k = 0; k < s.swept_keys.size(); ++k)
+                where += fmt::format("{}{} = {}", where.empty() ? "" : ", ", s.swept_keys[k],
+                                     s.cases[p].swept[k]);
+            fmt::print("wakesweep run: point {}{}: {}", p, where.empty() ? "" : " (" + where + ")",
+                       to_string(b.status));
+            if (std::isfinite(b.speed))
+                fmt::print(", {} at {:.4f} +- {:.4f} m/s{} (linear: flutter {:.4f} m/s, "
+                           "divergence {:.4f} m/s; ratio {:.4f})",
+                           to_string(b.kind), b.speed, b.uncertainty,
+                           std::isfinite(b.frequency_hz) && b.frequency_hz > 0.0
+                               ? fmt::format(", {:.4f} Hz", b.frequency_hz)
+                               : std::string(),
+                           linear.flutter_speed, linear.divergence_speed,
+                           study::onset_ratio(b, linear));
+            else
+                fmt::print(": {}", b.message);
+            fmt::print("\n");
+        }
+        fmt::print("wakesweep run: {} of {} boundary points found with {} evaluations in {} "
+                   "round{}; index {} (group flutter), {} and {}\n",
+                   found, s.cases.size(), evaluations.size(), search.rounds,
+                   search.rounds == 1 ? "" : "s", (dir / "study.h5").string(),
+                   (dir / "summary.csv").string(), (dir / "flutter.csv").string());
+        if (search.interrupted)
+            fmt::print("wakesweep run: stopped before the search ended; run the same command "
+                       "again to resume\n");
+        std::fflush(stdout);
+    }
+    if (distributed) farm->broadcast(std::string());
+    if (search.interrupted) return cli::k_exit_interrupted;
+    bool point_failed = false;
+    for (const study::FlutterBoundary& b : search.boundaries)
+        point_failed = point_failed || b.status == study::FlutterStatus::failed;
+    if (failed > 0 || point_failed) return cli::k_exit_failed;
+    return cli::k_exit_ok;
+}
+
 int run_command(const RunArgs& args) {
     std::unique_ptr<study::MpiFarm> farm;
     if (study::mpi_launched()) {
@@ -147,24 +271,6 @@ int run_command(const RunArgs& args) {
         const int ranks_here = farm != nullptr ? std::max(farm->local_size(), 1) : 1;
         const int jobs = args.jobs > 0 ? args.jobs : std::max(1, hardware / ranks_here);
 
-        std::vector<double> cost;
-        cost.reserve(s.cases.size());
-        for (const io::StudyCase& c : s.cases) cost.push_back(study::expected_cost(c.spec));
-        const auto case_path = [&](std::size_t i) {
-            return (cases_dir / (s.cases[i].id + ".h5")).string();
-        };
-        study::CaseStore store;
-        store.stored = [&](std::size_t i) {
-            return io::read_study_case(case_path(i), i, s.cases[i].id);
-        };
-        const bool durable = !args.no_fsync;
-        store.run = [&](std::size_t i, int kernel_threads, const std::atomic<bool>& stop) {
-            model::CaseSpec spec = s.cases[i].spec;
-            if (spec.solver.threads == 0) spec.solver.threads = kernel_threads;
-            return io::run_study_case(spec, case_path(i), {s.name, i, s.cases[i].id}, &stop,
-                                      durable);
-        };
-
         study::StudyRunOptions options;
         options.jobs = jobs;
         options.policy.force = args.force;
@@ -176,6 +282,47 @@ int run_command(const RunArgs& args) {
             args.progress_every > 0.0 ? args.progress_every : (tty ? 0.5 : 5.0);
         if (root) options.progress = ProgressPrinter(tty);
 
+        const bool durable = !args.no_fsync;
+        // Runs a list of cases of this study (their index = position in the list) in DIR/cases.
+        const auto run_cases = [&](const std::vector<io::StudyCase>& list) {
+            std::vector<double> cost;
+            cost.reserve(list.size());
+            for (const io::StudyCase& c : list) cost.push_back(study::expected_cost(c.spec));
+            const auto case_path = [&](std::size_t i) {
+                return (cases_dir / (list[i].id + ".h5")).string();
+            };
+            study::CaseStore store;
+            store.stored = [&](std::size_t i) {
+                return io::read_study_case(case_path(i), i, list[i].id);
+            };
+            store.run = [&](std::size_t i, int kernel_threads, const std::atomic<bool>& stop) {
+                model::CaseSpec spec = list[i].spec;
+                if (spec.solver.threads == 0) spec.solver.threads = kernel_threads;
+                return io::run_study_case(spec, case_path(i), {s.name, list[i].index, list[i].id},
+                                          &stop, durable);
+            };
+            return study::run_study(cost, store, options, farm.get());
+        };
+
+        if (s.flutter) {
+            if (shard.count > 1) {
+                if (root)
+                    fmt::print(stderr, "wakesweep run: --shard: a flutter study cannot be "
+                                       "sharded (each round needs the one before); run it on "
+                                       "MPI ranks instead\n");
+                return cli::k_exit_bad_input;
+            }
+            if (root)
+                fmt::print("wakesweep run: flutter study {} ({} boundary point{}, flow.u_inf in "
+                           "[{}, {}] m/s, tolerance {}) into {} with {} rank{} x {} thread{}\n",
+                           s.name, s.cases.size(), s.cases.size() == 1 ? "" : "s",
+                           s.flutter->speed_min, s.flutter->speed_max, s.flutter->tolerance,
+                           dir.string(), distributed ? farm->size() : 1, distributed ? "s" : "",
+                           jobs, jobs == 1 ? "" : "s");
+            std::fflush(stdout);
+            return run_flutter(s, dir, run_cases, farm.get());
+        }
+
         if (root)
             fmt::print("wakesweep run: study {} ({} cases{}) into {} with {} rank{} x {} "
                        "thread{}\n",
@@ -186,7 +333,7 @@ int run_command(const RunArgs& args) {
                        jobs == 1 ? "" : "s");
         std::fflush(stdout);
         const auto t0 = std::chrono::steady_clock::now();
-        const study::StudyRunReport report = study::run_study(cost, store, options, farm.get());
+        const study::StudyRunReport report = run_cases(s.cases);
         const double wall =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 

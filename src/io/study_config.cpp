@@ -273,6 +273,7 @@ class SweepReader {
     const std::vector<ValueRef>& values() const { return m_values; }
     const std::vector<std::string>& swept_keys() const { return m_order; }
     const std::vector<std::string>& factor_lines() const { return m_lines; }
+    const std::map<std::string, YAML::Mark>& swept_at() const { return m_swept_at; }
 
   private:
     // A swept key: a case key that defines the case, swept once in the whole sweep.
@@ -618,6 +619,108 @@ std::string settings_text(const std::vector<study::Setting>& settings,
     return out;
 }
 
+// The `flutter:` block (grammar in study_config.hpp).
+study::FlutterSettings read_flutter(const Entry& block, const std::string& file) {
+    const std::string expected =
+        "{speed: {min: U_MIN, max: U_MAX}, tolerance: REL, scan: N, max_evaluations: N}";
+    if (!block.value.IsMap())
+        fail(file, block.value.IsNull() ? block.key.Mark() : block.value.Mark(),
+             fmt::format("flutter must be a map, got {}", describe(block.value)), expected);
+    study::FlutterSettings f;
+    const std::vector<Entry> keys =
+        entries(block.value, file, "flutter",
+                {"speed", "tolerance", "scan", "max_evaluations", "max_alpha_deg"});
+    const Entry* speed = find(keys, "speed");
+    if (speed == nullptr)
+        fail(file, block.key.Mark(), "the flutter block has no speed range",
+             "speed: {min: U_MIN, max: U_MAX} (flow.u_inf searched, m/s)");
+    if (!speed->value.IsMap())
+        fail(file, speed->value.Mark(),
+             fmt::format("flutter.speed must be a map, got {}", describe(speed->value)),
+             "{min: U_MIN, max: U_MAX} [m/s]");
+    const std::vector<Entry> range = entries(speed->value, file, "flutter.speed", {"min", "max"});
+    const Entry* lo = find(range, "min");
+    const Entry* hi = find(range, "max");
+    if (lo == nullptr || hi == nullptr)
+        fail(file, speed->value.Mark(),
+             fmt::format("flutter.speed needs both min and max, got no {}",
+                         lo == nullptr ? "min" : "max"),
+             "{min: U_MIN, max: U_MAX} [m/s]");
+    f.speed_min = real_value(lo->value, file, "flutter.speed.min");
+    f.speed_max = real_value(hi->value, file, "flutter.speed.max");
+    if (f.speed_min <= 0.0)
+        fail(file, lo->value.Mark(),
+             fmt::format("flutter.speed.min must be > 0, got {}", lo->value.Scalar()),
+             "a positive free-stream speed [m/s]");
+    if (f.speed_max <= f.speed_min)
+        fail(file, hi->value.Mark(),
+             fmt::format("flutter.speed.max ({}) must exceed flutter.speed.min ({})",
+                         hi->value.Scalar(), lo->value.Scalar()),
+             "min < max");
+    if (const Entry* t = find(keys, "tolerance")) {
+        f.tolerance = real_value(t->value, file, "flutter.tolerance");
+        if (!(f.tolerance > 0.0 && f.tolerance <= 0.5))
+            fail(file, t->value.Mark(),
+                 fmt::format("flutter.tolerance must be in (0, 0.5], got {}", t->value.Scalar()),
+                 "a relative tolerance on the flutter speed, e.g. 0.01");
+    }
+    if (const Entry* n = find(keys, "scan")) {
+        f.scan = static_cast<std::size_t>(integer_value(n->value, file, "flutter.scan", 2));
+        if (f.scan > 100)
+            fail(file, n->value.Mark(), fmt::format("flutter.scan must be <= 100, got {}", f.scan),
+                 "an integer in 2..100");
+    }
+    f.max_evaluations = std::max<std::size_t>(f.max_evaluations, f.scan + 4);
+    if (const Entry* n = find(keys, "max_evaluations")) {
+        f.max_evaluations = static_cast<std::size_t>(integer_value(
+            n->value, file, "flutter.max_evaluations", static_cast<std::int64_t>(f.scan)));
+        if (f.max_evaluations > 1000)
+            fail(file, n->value.Mark(),
+                 fmt::format("flutter.max_evaluations must be <= 1000, got {}", f.max_evaluations),
+                 "an integer in scan..1000");
+    }
+    if (const Entry* a = find(keys, "max_alpha_deg")) {
+        f.max_alpha_deg = real_value(a->value, file, "flutter.max_alpha_deg");
+        if (!(f.max_alpha_deg > 0.0 && f.max_alpha_deg <= 90.0))
+            fail(file, a->value.Mark(),
+                 fmt::format("flutter.max_alpha_deg must be in (0, 90], got {}", a->value.Scalar()),
+                 "the pitch excursion [deg] that ends an evaluation as diverged, e.g. 10");
+    }
+    return f;
+}
+
+// A boundary point of a flutter study: an aeroelastic case, about alpha_e = 0 unless set,
+// with something to decay from.
+void check_flutter_point(model::CaseSpec& spec, const study::FlutterSettings& flutter,
+                         const std::string& file, const Entry& block, const std::string& where) {
+    if (spec.motion.type != model::MotionType::aeroelastic)
+        fail(file, block.key.Mark(),
+             fmt::format("a flutter search needs an aeroelastic case{}, got motion.type "
+                         "prescribed",
+                         where),
+             "base with motion.type: aeroelastic");
+    if (!spec.section.equilibrium.alpha_deg) spec.section.equilibrium.alpha_deg = 0.0;
+    const model::InitialSpec& i = spec.motion.initial;
+    const model::EquilibriumSpec& e = spec.section.equilibrium;
+    const bool at_rest = i.alpha_deg == *e.alpha_deg && i.Hz == e.Hz.value_or(i.Hz) &&
+                         i.Hx == e.Hx.value_or(i.Hx) && i.Hx_dot == 0.0 && i.Hz_dot == 0.0 &&
+                         i.alpha_dot_deg == 0.0 && i.Gamma_b == 0.0 && spec.flow.beta_deg == 0.0;
+    if (at_rest)
+        fail(file, block.key.Mark(),
+             fmt::format("the flutter search's case{} starts at rest at its equilibrium "
+                         "(alpha_e = {} deg), so its response has nothing to decay from",
+                         where, *e.alpha_deg),
+             "a small perturbation in base.motion.initial, e.g. alpha_deg: 0.5");
+    if (std::abs(i.alpha_deg - *e.alpha_deg) >= flutter.max_alpha_deg)
+        fail(file, block.key.Mark(),
+             fmt::format("the flutter search's case{} starts {} deg from alpha_e, at or beyond "
+                         "flutter.max_alpha_deg = {} deg",
+                         where, std::abs(i.alpha_deg - *e.alpha_deg), flutter.max_alpha_deg),
+             "a small initial perturbation (or a larger flutter.max_alpha_deg)");
+    spec.solver.divergence.max_alpha_deg =
+        std::min(spec.solver.divergence.max_alpha_deg, flutter.max_alpha_deg);
+}
+
 } // namespace
 
 Study parse_study_text(const std::string& text, const std::string& filename) {
@@ -630,7 +733,8 @@ Study parse_study_text(const std::string& text, const std::string& filename) {
     if (documents.size() > 1)
         fail(filename, documents[1].Mark(), "a second YAML document ('---') in the study file",
              "one study per file");
-    const std::string top_expected = "a map with the keys study (optional), base, sweep";
+    const std::string top_expected =
+        "a map with the keys study (optional), base, sweep and/or flutter";
     if (documents.empty() || documents.front().IsNull())
         throw InputError(filename, 0, 0, "the study file is empty", top_expected);
     const YAML::Node root = documents.front();
@@ -639,7 +743,7 @@ Study parse_study_text(const std::string& text, const std::string& filename) {
              top_expected);
 
     const std::vector<Entry> top =
-        entries(root, filename, "the study file", {"study", "base", "sweep"});
+        entries(root, filename, "the study file", {"study", "base", "sweep", "flutter"});
     Study study;
     study.file = filename;
     study.name = std::filesystem::path(filename).stem().string();
@@ -672,20 +776,30 @@ Study parse_study_text(const std::string& text, const std::string& filename) {
              fmt::format("base must be a case (a map), got {}", describe(base_entry->value)),
              "a map with the keys of a case file");
     const Entry* sweep_entry = find(top, "sweep");
-    if (sweep_entry == nullptr)
+    const Entry* flutter_entry = find(top, "flutter");
+    if (sweep_entry == nullptr && flutter_entry == nullptr)
         fail(filename, root.Mark(), "the study has no sweep",
-             "a 'sweep:' map with at least one of grid, zip, list, lhs");
+             "a 'sweep:' map with at least one of grid, zip, list, lhs (or a 'flutter:' block)");
+    if (flutter_entry != nullptr) study.flutter = read_flutter(*flutter_entry, filename);
 
     SweepReader reader(filename, study.seed);
-    reader.read(sweep_entry->key, sweep_entry->value);
+    if (sweep_entry != nullptr) reader.read(sweep_entry->key, sweep_entry->value);
     const study::Design& design = reader.design();
     const std::vector<ValueRef>& values = reader.values();
-    std::size_t count = 0;
-    try {
-        count = study::case_count(design);
-    } catch (const std::exception& e) {
-        fail(filename, sweep_entry->key.Mark(), e.what(),
-             fmt::format("at most {} cases", study::k_max_cases));
+    std::size_t count = 1; // a flutter study without a sweep has one point: the base
+    if (sweep_entry != nullptr) {
+        try {
+            count = study::case_count(design);
+        } catch (const std::exception& e) {
+            fail(filename, sweep_entry->key.Mark(), e.what(),
+                 fmt::format("at most {} cases", study::k_max_cases));
+        }
+    }
+    if (study.flutter) {
+        if (const auto u = reader.swept_at().find("flow.u_inf"); u != reader.swept_at().end())
+            fail(filename, u->second,
+                 "flow.u_inf is swept in a flutter study, whose search sets it",
+                 "the other parameters in the sweep; the speed range in flutter.speed");
     }
 
     study.swept_keys = reader.swept_keys();
@@ -693,7 +807,9 @@ Study parse_study_text(const std::string& text, const std::string& filename) {
     study.cases.reserve(count);
     std::unordered_map<std::string, std::size_t> by_id;
     for (std::size_t k = 0; k < count; ++k) {
-        const std::vector<study::Setting> settings = study::case_settings(design, k);
+        const std::vector<study::Setting> settings = sweep_entry != nullptr
+                                                         ? study::case_settings(design, k)
+                                                         : std::vector<study::Setting>{};
         // A fresh tree per case (YAML::Clone would reset the positions), so that each case
         // sees only its own overrides and every error points into the file.
         // The written values are taken from the same fresh tree: a node of another document
@@ -738,13 +854,19 @@ Study parse_study_text(const std::string& text, const std::string& filename) {
             throw InputError(e.file(), e.line(), e.column(), e.problem() + " (" + where + ")",
                              e.expected());
         }
+        if (study.flutter)
+            check_flutter_point(c.spec, *study.flutter, filename, *flutter_entry,
+                                sweep_entry != nullptr
+                                    ? fmt::format(" (case #{} of the sweep: {})", k,
+                                                  settings_text(settings, values))
+                                    : std::string());
         const Parameters parameters = canonical_parameters(c.spec);
         c.id = study::case_hash(parameters);
         if (const auto [first, inserted] = by_id.emplace(c.id, k); !inserted) {
             const StudyCase& other = study.cases[first->second];
             const bool same = study::canonical_text(canonical_parameters(other.spec)) ==
                               study::canonical_text(parameters);
-            fail(filename, sweep_entry->key.Mark(),
+            fail(filename, sweep_entry != nullptr ? sweep_entry->key.Mark() : root.Mark(),
                  same ? fmt::format("cases #{} and #{} of the sweep are the same case (id {}): "
                                     "#{} sets {}",
                                     first->second, k, c.id, k, settings_text(settings, values))
@@ -776,13 +898,40 @@ Study parse_study_text(const std::string& text, const std::string& filename) {
         meta << YAML::Key << "description" << YAML::Value << study.description;
     meta << YAML::EndMap;
     study.resolved_yaml =
-        fmt::format("# Resolved study, written by wakesweep {} from {}: {} cases.\n"
+        fmt::format("# Resolved study, written by wakesweep {} from {}: {} {}.\n"
                     "# A study file itself: running it gives the same cases and ids. The base "
-                    "has\n# every key; the sweep is as given.\n",
-                    library_version(), filename, count) +
-        "study:\n" + indent(meta.c_str(), 2) + "base:\n" + indent(base_text, 2) + "sweep:\n" +
-        indent(emit(sweep_entry->value), 2);
+                    "has\n# every key; the sweep{} as given.\n",
+                    library_version(), filename, count,
+                    study.flutter ? "flutter boundary points" : "cases",
+                    study.flutter ? " and the flutter block are" : " is") +
+        "study:\n" + indent(meta.c_str(), 2) + "base:\n" + indent(base_text, 2);
+    if (sweep_entry != nullptr)
+        study.resolved_yaml += "sweep:\n" + indent(emit(sweep_entry->value), 2);
+    if (flutter_entry != nullptr)
+        study.resolved_yaml += "flutter:\n" + indent(emit(flutter_entry->value), 2);
     return study;
+}
+
+StudyCase flutter_evaluation(const Study& study, std::size_t point, double speed,
+                             std::size_t index) {
+    if (point >= study.cases.size())
+        throw std::out_of_range("flutter_evaluation: no such boundary point");
+    StudyCase c;
+    c.index = index;
+    c.spec = study.cases[point].spec;
+    c.spec.flow.u_inf = speed;
+    c.id = study::case_hash(canonical_parameters(c.spec));
+    const Parameters all = flatten(c.spec);
+    for (const std::string& key : flutter_evaluation_keys(study))
+        for (const auto& [name, value] : all)
+            if (name == key) c.swept.push_back(value);
+    return c;
+}
+
+std::vector<std::string> flutter_evaluation_keys(const Study& study) {
+    std::vector<std::string> keys = study.swept_keys;
+    keys.emplace_back("flow.u_inf");
+    return keys;
 }
 
 Study load_study(const std::string& path) {

@@ -45,6 +45,8 @@ struct Column {
     std::vector<std::string> texts;
 };
 
+void swept_columns(const Study& s, std::vector<Column>& out);
+
 std::vector<Column> columns(const Study& s,
                             const std::vector<std::optional<study::CaseResult>>& rows) {
     const std::size_t n = s.cases.size();
@@ -89,14 +91,37 @@ std::vector<Column> columns(const Study& s,
     out.push_back(std::move(message));
     out.push_back(std::move(wall));
     out.push_back(std::move(steps));
+    swept_columns(s, out);
+    const auto info = study::metric_info();
+    for (std::size_t m = 0; m < info.size(); ++m) {
+        Column c{info[m].name, info[m].units, info[m].long_name, Column::Kind::real, {}, {}, {}};
+        for (std::size_t i = 0; i < n; ++i) {
+            const std::optional<study::CaseResult>& r = rows[i];
+            c.reals.push_back(r && m < r->metrics.size() ? r->metrics[m] : nan);
+        }
+        out.push_back(std::move(c));
+    }
+    return out;
+}
+
+// Column of reals / integers / texts.
+Column real_column(std::string name, std::string units, std::string long_name) {
+    Column c;
+    c.name = std::move(name), c.units = std::move(units), c.long_name = std::move(long_name);
+    return c;
+}
+Column text_column(std::string name, std::string long_name) {
+    Column c = real_column(std::move(name), "", std::move(long_name));
+    c.kind = Column::Kind::text;
+    return c;
+}
+
+// Swept-key columns: numbers when every value is one, else texts.
+void swept_columns(const Study& s, std::vector<Column>& out) {
     for (std::size_t k = 0; k < s.swept_keys.size(); ++k) {
-        Column c{s.swept_keys[k],
-                 "",
-                 "swept parameter " + s.swept_keys[k] + " (units as its key in docs/case-file.md)",
-                 Column::Kind::real,
-                 {},
-                 {},
-                 {}};
+        Column c = real_column(s.swept_keys[k], "",
+                               "swept parameter " + s.swept_keys[k] +
+                                   " (units as its key in docs/case-file.md)");
         bool numeric = true;
         for (const StudyCase& sc : s.cases) {
             double v = 0;
@@ -107,15 +132,74 @@ std::vector<Column> columns(const Study& s,
         c.kind = numeric ? Column::Kind::real : Column::Kind::text;
         out.push_back(std::move(c));
     }
-    const auto info = study::metric_info();
-    for (std::size_t m = 0; m < info.size(); ++m) {
-        Column c{info[m].name, info[m].units, info[m].long_name, Column::Kind::real, {}, {}, {}};
-        for (std::size_t i = 0; i < n; ++i) {
-            const std::optional<study::CaseResult>& r = rows[i];
-            c.reals.push_back(r && m < r->metrics.size() ? r->metrics[m] : nan);
-        }
-        out.push_back(std::move(c));
+}
+
+std::vector<Column> flutter_columns(const FlutterIndex& f) {
+    const Study& s = *f.points;
+    std::vector<Column> out;
+    Column point = real_column("point", "1", "boundary point: the case of the sweep searched");
+    point.kind = Column::Kind::integer;
+    Column id = text_column("id", "id of the point's base case (its flow.u_inf is searched)");
+    for (std::size_t p = 0; p < s.cases.size(); ++p) {
+        point.integers.push_back(static_cast<std::int64_t>(s.cases[p].index));
+        id.texts.push_back(s.cases[p].id);
     }
+    out.push_back(std::move(point));
+    out.push_back(std::move(id));
+    swept_columns(s, out);
+    Column status = text_column(
+        "status", "found | stable_in_range | unstable_at_min | unconverged | failed | searching");
+    Column kind = text_column("kind", "onset: flutter | divergence | unknown | none");
+    Column message = text_column("message", "what the search found, or why not");
+    Column evaluations = real_column("n_evaluations", "1", "cases run for this point");
+    evaluations.kind = Column::Kind::integer;
+    Column fs = real_column("flutter_speed", "m/s",
+                            "flutter onset speed from the nonlinear free-wake runs");
+    Column fsu = real_column("flutter_speed_uncertainty", "m/s",
+                             "largest distance from flutter_speed to the bracket's ends");
+    Column fsl = real_column("flutter_speed_low", "m/s", "bracket: highest stable speed");
+    Column fsh = real_column("flutter_speed_high", "m/s", "bracket: lowest unstable speed");
+    Column ff = real_column("flutter_frequency_hz", "Hz",
+                            "frequency of the growing mode at the onset (nonlinear runs)");
+    Column ffu = real_column("flutter_frequency_hz_uncertainty", "Hz",
+                             "largest distance to the frequencies at the bracket's ends");
+    Column ds = real_column("divergence_speed", "m/s",
+                            "divergence onset speed from the nonlinear free-wake runs");
+    Column dsu = real_column("divergence_speed_uncertainty", "m/s",
+                             "largest distance from divergence_speed to the bracket's ends");
+    Column lf = real_column("linear_flutter_speed", "m/s",
+                            "flutter speed of the section, p-k method, Theodorsen's C");
+    Column lff = real_column("linear_flutter_frequency_hz", "Hz",
+                             "flutter frequency of the section, p-k method");
+    Column ld = real_column("linear_divergence_speed", "m/s",
+                            "static divergence speed of the section (linear theory)");
+    Column ratio =
+        real_column("ratio", "1", "nonlinear onset speed over the linear one of the same kind");
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    for (std::size_t p = 0; p < s.cases.size(); ++p) {
+        const study::FlutterBoundary& b = f.boundaries[p];
+        const study::LinearOnset linear = study::linear_onset(s.cases[p].spec);
+        const bool divergence = b.kind == study::OnsetKind::divergence;
+        status.texts.push_back(study::to_string(b.status));
+        kind.texts.push_back(study::to_string(b.kind));
+        message.texts.push_back(b.message);
+        evaluations.integers.push_back(static_cast<std::int64_t>(b.evaluations));
+        fs.reals.push_back(divergence ? nan : b.speed);
+        fsu.reals.push_back(divergence ? nan : b.uncertainty);
+        fsl.reals.push_back(b.speed_low);
+        fsh.reals.push_back(b.speed_high);
+        ff.reals.push_back(divergence ? nan : b.frequency_hz);
+        ffu.reals.push_back(divergence ? nan : b.frequency_uncertainty);
+        ds.reals.push_back(divergence ? b.speed : nan);
+        dsu.reals.push_back(divergence ? b.uncertainty : nan);
+        lf.reals.push_back(linear.flutter_speed);
+        lff.reals.push_back(linear.flutter_frequency_hz);
+        ld.reals.push_back(linear.divergence_speed);
+        ratio.reals.push_back(study::onset_ratio(b, linear));
+    }
+    for (Column* c : {&status, &kind, &message, &evaluations, &fs, &fsu, &fsl, &fsh, &ff, &ffu, &ds,
+                      &dsu, &lf, &lff, &ld, &ratio})
+        out.push_back(std::move(*c));
     return out;
 }
 
@@ -129,9 +213,9 @@ hid_t check_id(hid_t id, const char* call, const std::string& where) {
 
 // A 1-D dataset of variable-length UTF-8 strings (netCDF-4 NC_STRING), attribute creation
 // order tracked as netCDF-4 needs; the wrapper (hdf5.hpp) holds numbers only.
-void write_strings(const hdf5::File& file, const std::string& name,
+void write_strings(const hdf5::Location& file, const std::string& name,
                    const std::vector<std::string>& values) {
-    const std::string where = file.filename() + ":/" + name;
+    const std::string where = file.path() + "/" + name;
     const hdf5::Handle type(check_id(H5Tcopy(H5T_C_S1), "H5Tcopy", where), H5Tclose);
     check(H5Tset_size(type.id(), H5T_VARIABLE), "H5Tset_size", where);
     check(H5Tset_cset(type.id(), H5T_CSET_UTF8), "H5Tset_cset", where);
@@ -154,7 +238,43 @@ void write_strings(const hdf5::File& file, const std::string& name,
               "H5Dwrite", where);
 }
 
-void write_h5(const std::string& path, const Study& s, const std::vector<Column>& cols) {
+hdf5::DataSet write_column(const hdf5::Location& where, const Column& c) {
+    hdf5::DataSet d;
+    switch (c.kind) {
+    case Column::Kind::real:
+        d = where.create_fixed<double>(c.name, std::span<const double>(c.reals));
+        break;
+    case Column::Kind::integer:
+        d = where.create_fixed<std::int64_t>(c.name, std::span<const std::int64_t>(c.integers));
+        break;
+    case Column::Kind::text:
+        write_strings(where, c.name, c.texts);
+        d = where.open_dataset(c.name);
+        break;
+    }
+    if (!c.units.empty()) d.set_attribute("units", c.units);
+    d.set_attribute("long_name", c.long_name);
+    return d;
+}
+
+// The columns as variables on a netCDF dimension of `where`; a column named like the
+// dimension is its coordinate variable (the dimension scale itself).
+void write_table(const hdf5::Location& where, const std::string& dimension_name,
+                 std::size_t length, const std::vector<Column>& cols) {
+    hdf5::DataSet dimension;
+    for (const Column& c : cols)
+        if (c.name == dimension_name) {
+            dimension = write_column(where, c);
+            dimension.make_scale(dimension_name);
+        }
+    if (!dimension.valid())
+        dimension = hdf5::create_netcdf_dimension(where, dimension_name, length, false);
+    for (const Column& c : cols)
+        if (c.name != dimension_name) write_column(where, c).attach_scale(dimension, 0);
+}
+
+void write_h5(const std::string& path, const Study& s, const std::vector<Column>& cols,
+              const std::vector<Column>* flutter, std::size_t points) {
     hdf5::File file = hdf5::File::create(path);
     file.set_attribute("title", "wakesweep study index: one row per case");
     file.set_attribute("study", s.name);
@@ -165,28 +285,11 @@ void write_h5(const std::string& path, const Study& s, const std::vector<Column>
     std::string keys;
     for (const std::string& k : s.swept_keys) keys += (keys.empty() ? "" : ",") + k;
     file.set_attribute("swept_keys", keys);
-    {
-        const hdf5::DataSet dimension =
-            hdf5::create_netcdf_dimension(file, "case", s.cases.size(), false);
-        for (const Column& c : cols) {
-            hdf5::DataSet d;
-            switch (c.kind) {
-            case Column::Kind::real:
-                d = file.create_fixed<double>(c.name, std::span<const double>(c.reals));
-                break;
-            case Column::Kind::integer:
-                d = file.create_fixed<std::int64_t>(c.name,
-                                                    std::span<const std::int64_t>(c.integers));
-                break;
-            case Column::Kind::text:
-                write_strings(file, c.name, c.texts);
-                d = file.open_dataset(c.name);
-                break;
-            }
-            if (!c.units.empty()) d.set_attribute("units", c.units);
-            d.set_attribute("long_name", c.long_name);
-            d.attach_scale(dimension, 0);
-        }
+    write_table(file, "case", s.cases.size(), cols);
+    if (flutter != nullptr) {
+        const hdf5::Group group = file.create_group("flutter");
+        group.set_attribute("title", "flutter boundary: one row per point of the sweep");
+        write_table(group, "point", points, *flutter);
     }
     file.close();
 }
@@ -242,24 +345,36 @@ void write_csv(const std::string& path, const std::vector<Column>& cols, std::si
 } // namespace
 
 void write_study_index(const std::string& directory, const Study& study,
-                       const std::vector<std::optional<study::CaseResult>>& rows) {
+                       const std::vector<std::optional<study::CaseResult>>& rows,
+                       const FlutterIndex* flutter) {
     if (rows.size() != study.cases.size())
         throw std::invalid_argument("write_study_index: one row per case expected");
+    if (flutter != nullptr &&
+        (flutter->points == nullptr || flutter->boundaries.size() != flutter->points->cases.size()))
+        throw std::invalid_argument("write_study_index: one boundary per flutter point expected");
     const std::vector<Column> cols = columns(study, rows);
+    std::vector<Column> flutter_cols;
+    if (flutter != nullptr) flutter_cols = flutter_columns(*flutter);
     const std::filesystem::path dir(directory);
     const std::string h5 = (dir / "study.h5").string();
     const std::string csv = (dir / "summary.csv").string();
+    const std::string flutter_csv = (dir / "flutter.csv").string();
     const std::string h5_part = unique_part(h5);
     const std::string csv_part = unique_part(csv);
+    const std::string flutter_part = unique_part(flutter_csv);
     try {
-        write_h5(h5_part, study, cols);
+        write_h5(h5_part, study, cols, flutter != nullptr ? &flutter_cols : nullptr,
+                 flutter != nullptr ? flutter->boundaries.size() : 0);
         write_csv(csv_part, cols, study.cases.size());
+        if (flutter != nullptr) write_csv(flutter_part, flutter_cols, flutter->boundaries.size());
         std::filesystem::rename(h5_part, h5);
         std::filesystem::rename(csv_part, csv);
+        if (flutter != nullptr) std::filesystem::rename(flutter_part, flutter_csv);
     } catch (...) {
         std::error_code ignored;
         std::filesystem::remove(h5_part, ignored);
         std::filesystem::remove(csv_part, ignored);
+        std::filesystem::remove(flutter_part, ignored);
         throw;
     }
 }

@@ -14,7 +14,7 @@ namespace {
 
 constexpr double k_nan = std::numeric_limits<double>::quiet_NaN();
 
-constexpr std::array<MetricInfo, 18> k_metrics{{
+constexpr std::array<MetricInfo, 20> k_metrics{{
     {"Hx_final", "m", "last stored midchord position along x"},
     {"Hx_steady", "m", "steady Hx: c0 of a c0 + c1/t least-squares fit over the last third"},
     {"Hx_peak", "m", "largest |Hx| over the record"},
@@ -32,6 +32,11 @@ constexpr std::array<MetricInfo, 18> k_metrics{{
     {"alpha_frequency_hz", "Hz",
      "frequency of the dominant damped-sinusoid mode of alpha (pitch free)"},
     {"alpha_damping_ratio", "1", "damping ratio of the dominant mode of alpha (negative grows)"},
+    {"response_decay_rate", "1/s",
+     "decay rate of the least-damped mode of plunge and pitch over the second half of the "
+     "record (negative grows)"},
+    {"response_frequency_hz", "Hz",
+     "frequency of the least-damped mode of plunge and pitch (0: aperiodic, a static drift)"},
     {"linear_flutter_speed", "m/s",
      "flutter speed of the section, exact p method with Theodorsen's C (linear theory)"},
     {"linear_flutter_frequency_hz", "Hz", "frequency at the linear flutter speed"},
@@ -71,6 +76,35 @@ void mode_metrics(std::span<const double> time, std::span<const double> q, doubl
 
 } // namespace
 
+std::optional<DampedMode> least_damped_response(const model::CaseSpec& spec, const Histories& h) {
+    // Lag is left out when plunge or pitch moves: linear theory uncouples it, and an undamped
+    // lag spring rings at a decay rate of zero that would read as "not decaying".
+    const bool z = spec.motion.free.z, alpha = spec.motion.free.alpha;
+    const bool x = spec.motion.free.x && !z && !alpha;
+    const std::span<const double> series[3] = {h.Hx, h.Hz, h.alpha};
+    const bool use[3] = {x, z, alpha};
+    std::optional<DampedMode> least;
+    for (std::size_t d = 0; d < 3; ++d) {
+        if (!use[d] || series[d].size() != h.time.size() || h.time.size() < 2) continue;
+        const ResampledSignal r = resample_uniform(h.time, series[d]);
+        if (r.status != FitStatus::ok) continue;
+        // The second half of the finite part of the record: the initial transient (the
+        // well-damped plunge mode, the wake's start-up) has died out there.
+        std::size_t finite = 0;
+        while (finite < r.values.size() && std::isfinite(r.values[finite])) ++finite;
+        if (finite < 2 * k_min_fit_samples) continue;
+        ModeFitOptions options;
+        options.t_start = r.t0 + 0.5 * r.dt * static_cast<double>(finite - 1);
+        options.non_finite = NonFinitePolicy::truncate;
+        const ModeFit fit = fit_damped_modes(r.view(), options);
+        ModeBand band;
+        band.include_aperiodic = true;
+        const std::optional<DampedMode> mode = least_damped_mode(fit, band, 0.01);
+        if (mode && (!least || mode->decay_rate < least->decay_rate)) least = mode;
+    }
+    return least;
+}
+
 std::span<const MetricInfo> metric_info() {
     return k_metrics;
 }
@@ -102,6 +136,16 @@ LinearSpeeds linear_speeds(const model::CaseSpec& spec) {
     return out;
 }
 
+namespace {
+void response_metrics(const model::CaseSpec& spec, const Histories& h, double* out) {
+    out[0] = out[1] = k_nan;
+    if (const std::optional<DampedMode> mode = least_damped_response(spec, h)) {
+        out[0] = mode->decay_rate;
+        out[1] = mode->frequency_hz;
+    }
+}
+} // namespace
+
 std::vector<double> compute_metrics(const model::CaseSpec& spec, const Histories& h,
                                     const LinearSpeeds& linear) {
     std::vector<double> out(k_metrics.size(), k_nan);
@@ -114,9 +158,10 @@ std::vector<double> compute_metrics(const model::CaseSpec& spec, const Histories
             history_metrics(h.time, series[d], &out[3 * d]);
             if (aeroelastic && free[d]) mode_metrics(h.time, series[d], &out[9 + 2 * d]);
         }
-        out[15] = linear.flutter_speed;
-        out[16] = linear.flutter_frequency_hz;
-        out[17] = linear.divergence_speed;
+        if (aeroelastic) response_metrics(spec, h, &out[15]);
+        out[17] = linear.flutter_speed;
+        out[18] = linear.flutter_frequency_hz;
+        out[19] = linear.divergence_speed;
     } catch (const std::exception&) {
         // A metric that cannot be computed stays NaN; the case's own status is what counts.
     }

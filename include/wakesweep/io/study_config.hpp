@@ -4,7 +4,13 @@
 //
 //   study: {name: flutter_scan, seed: 1, description: "..."}   # all optional
 //   base: { ...a case, the case-file schema (config.hpp)... }   # optional: all defaults
-//   sweep:                                                      # required, not empty
+//   flutter:                           # optional: a flutter-boundary search (below)
+//     speed: {min: 20.0, max: 34.0}    # search range of flow.u_inf [m/s], 0 < min < max
+//     tolerance: 0.01                  # relative, on the flutter speed, (0, 0.5]; default 0.01
+//     scan: 3                          # speeds of the first round, 2..100; default 3
+//     max_evaluations: 12              # per point, >= scan; default max(12, scan + 4)
+//     max_alpha_deg: 10.0              # |alpha - alpha_e| ending an evaluation as diverged [deg]
+//   sweep:                             # required unless there is a flutter block; not empty
 //     grid:  {KEY: VALUES, ...}        # cartesian product, one factor per key
 //     zip:   {KEY: VALUES, ...}        # advanced together (equal lengths); or a list of such
 //                                      # maps (several zip groups)
@@ -19,15 +25,23 @@
 // the LAST factor varying fastest. Generated values go through the case parser like written
 // ones.
 //
+// With a flutter block the cases are the boundary points (the sweep's cases, or the base alone
+// without a sweep); flow.u_inf cannot be swept, every point must be aeroelastic, its
+// section.equilibrium.alpha_deg defaults to 0 (about alpha_e = 0 unless set) and it must not
+// start at rest at its equilibrium (nothing would move). The search itself is
+// study/flutter_search.hpp; its evaluations are flutter_evaluation cases.
+//
 // Every error is an InputError "FILE:LINE:COL: error: ...; expected ..." pointing into the
 // study file: at the offending key or value of the sweep, at the base key a case rejects, or,
 // for a value a generator made, at the generator.
 
 #include "wakesweep/io/input_error.hpp"
 #include "wakesweep/model/case_spec.hpp"
+#include "wakesweep/study/flutter_search.hpp"
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -48,11 +62,19 @@ struct Study {
     std::string description;             // study.description
     std::vector<std::string> swept_keys; // every swept key, in order of first appearance
     std::vector<std::string> factors;    // one line per factor: "grid flow.u_inf: 26 values"
-    std::vector<StudyCase> cases;        // in expansion order
+    std::vector<StudyCase> cases;        // in expansion order (flutter: the boundary points)
+    std::optional<study::FlutterSettings> flutter; // the flutter: block, if any
     // The resolved study (DIR/study.yaml): a study file again, with the base case written
     // out in full (every default filled in) and the sweep as given; it gives the same cases.
     std::string resolved_yaml;
 };
+
+// Evaluation `index` of a flutter study: boundary point `point` at flow.u_inf = speed [m/s],
+// its id the hash of those parameters and `swept` the values of flutter_evaluation_keys.
+StudyCase flutter_evaluation(const Study& study, std::size_t point, double speed,
+                             std::size_t index);
+// The columns of a flutter study's evaluations: the swept keys, then flow.u_inf.
+std::vector<std::string> flutter_evaluation_keys(const Study& study);
 
 // Reads, parses and validates a study file; throws InputError (also when it cannot be read).
 Study load_study(const std::string& path);

@@ -15,10 +15,25 @@
 // has empty message, NaN wall_time and metrics, steps 0. Root attributes: title, study,
 // study_file, description, wakesweep_version, cases, swept_keys (comma-separated).
 // summary.csv: the same columns (RFC 4180 quoting, NaN as an empty field), header first.
+// A flutter study (study_config.hpp) indexes its evaluations on `case` (the swept keys and
+// flow.u_inf as columns, index = order of evaluation) and adds the group `flutter` with the
+// dimension `point`, one row per boundary point, variables in this order:
+//   point (int64), id (the point's id without flow.u_inf: the hash of its base parameters),
+//   every swept key (as above), status (found | stable_in_range | unstable_at_min |
+//   unconverged | failed | searching), kind (flutter | divergence | unknown | none), message,
+//   n_evaluations (int64), flutter_speed, flutter_speed_uncertainty, flutter_speed_low,
+//   flutter_speed_high [m/s], flutter_frequency_hz, flutter_frequency_hz_uncertainty [Hz],
+//   divergence_speed, divergence_speed_uncertainty [m/s], linear_flutter_speed [m/s],
+//   linear_flutter_frequency_hz [Hz] (p-k), linear_divergence_speed [m/s], ratio [1].
+// flutter_* hold the onset when its kind is flutter or unknown, divergence_* when it is
+// divergence (the other pair NaN); _low/_high are the bracket's ends (the stable and the
+// unstable sample); ratio is the onset over the linear speed of the same kind. DIR/flutter.csv
+// has the same columns.
 // Both files are written to a unique `.part` and renamed, so a reader never sees half a file
 // and concurrent shards of one study do not clash (the last to finish wins).
 
 #include "wakesweep/io/study_config.hpp"
+#include "wakesweep/study/flutter_search.hpp"
 #include "wakesweep/study/scheduler.hpp"
 
 #include <optional>
@@ -27,8 +42,17 @@
 
 namespace wakesweep::io {
 
-// rows: one per case of `study` (nullopt = pending). Throws std::runtime_error on I/O errors.
+// The boundary of a flutter study: its points (the Study as read) and one result per point.
+struct FlutterIndex {
+    const Study* points = nullptr;
+    std::vector<study::FlutterBoundary> boundaries;
+};
+
+// rows: one per case of `study` (nullopt = pending); for a flutter study `study` lists the
+// evaluations (flutter_evaluation) and `flutter` the boundary. Throws std::runtime_error on
+// I/O errors.
 void write_study_index(const std::string& directory, const Study& study,
-                       const std::vector<std::optional<study::CaseResult>>& rows);
+                       const std::vector<std::optional<study::CaseResult>>& rows,
+                       const FlutterIndex* flutter = nullptr);
 
 } // namespace wakesweep::io

@@ -11,6 +11,11 @@
 //   q_frequency_hz, q_damping_ratio   the dominant oscillatory mode of a damped-sinusoid fit
 //             over the whole record (matrix pencil, signal_analysis.hpp: fit_damped_modes +
 //             dominant_mode by amplitude); NaN when no oscillation stands above the noise
+// Stability of an aeroelastic case (what the flutter search of study/flutter_search.hpp reads):
+//   response_decay_rate [1/s], response_frequency_hz [Hz]   the least-damped mode
+//             (least_damped_response below): positive decays, zero or negative does not; a
+//             frequency of 0 is an aperiodic term (a static deflection running away when it
+//             grows). NaN when nothing stands above the noise (e.g. a section at rest)
 // Linear theory of the case's section (model/flutter.hpp, linear_results: exact p method with
 // Theodorsen's C; NaN when none, and for prescribed motions, which have no springs):
 //   linear_flutter_speed [m/s], linear_flutter_frequency_hz [Hz], linear_divergence_speed [m/s]
@@ -21,7 +26,10 @@
 #include "wakesweep/model/case_spec.hpp"
 #include "wakesweep/model/observer.hpp"
 
+#include "wakesweep/study/signal_analysis.hpp"
+
 #include <limits>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -68,6 +76,14 @@ struct LinearSpeeds {
 
 // model::linear_results of an aeroelastic case; all NaN for a prescribed motion.
 LinearSpeeds linear_speeds(const model::CaseSpec& spec);
+
+// The least-damped mode of the response: damped-sinusoid fits (fit_damped_modes, aperiodic terms
+// included) of plunge and pitch, whichever move (lag only when it alone moves), over the
+// second half of the finite part of the record; in each fit the mode of smallest decay rate
+// among those whose amplitude is at least 1 % of the fit's largest (least_damped_mode), then the
+// smaller over the degrees of freedom. nullopt when no fit finds a mode.
+std::optional<DampedMode> least_damped_response(const model::CaseSpec& spec,
+                                                const Histories& histories);
 
 // The metrics of a case in metric_info() order (NaN where not defined). Never throws for bad
 // data (non-finite samples of a diverged run are cut off before fitting).
