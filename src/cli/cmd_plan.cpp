@@ -82,6 +82,15 @@ wakesweep::cli::CommandRunner add_plan(CLI::App& app) {
         }
         fmt::print("study {} ({}): {} cases\n", study.name, study.file, study.cases.size());
         if (!study.description.empty()) fmt::print("  {}\n", study.description);
+        if (study.flutter) {
+            const study::FlutterSettings& f = *study.flutter;
+            fmt::print("flutter search: the cases below are boundary points; each is run at "
+                       "{} speeds of flow.u_inf in [{}, {}] m/s, then about 2 per round until "
+                       "the bracket is within {} of the speed (at most {} evaluations per point; "
+                       "an evaluation leaving alpha_e by {} deg counts as diverged)\n",
+                       f.scan, f.speed_min, f.speed_max, f.tolerance, f.max_evaluations,
+                       f.max_alpha_deg);
+        }
         fmt::print("factors (the cases are their product; the last varies fastest):\n");
         for (const std::string& f : study.factors) fmt::print("  {}\n", f);
         if (!args->quiet) {

@@ -133,6 +133,9 @@ std::vector<double> FlutterPointSearch::next_speeds() const {
 }
 
 void FlutterPointSearch::add(std::span<const FlutterSample> samples) {
+    m_width = std::isfinite(m_result.speed_low) && std::isfinite(m_result.speed_high)
+                  ? m_result.speed_high - m_result.speed_low
+                  : std::numeric_limits<double>::infinity();
     m_samples.insert(m_samples.end(), samples.begin(), samples.end());
     std::stable_sort(
         m_samples.begin(), m_samples.end(),

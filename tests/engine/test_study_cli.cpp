@@ -469,3 +469,71 @@ print("ok")
     INFO(slurp(dir / "py.log"));
     CHECK(status == 0);
 }
+
+TEST_CASE("a flutter study searches each point with ordinary cases and resumes without re-running",
+          "[cli][study][flutter]") {
+    // Flat wake and a coarse step (625 steps per evaluation) keep the search to about a
+    // second. Its physics is validated in tests/validation/test_flutter_boundary.cpp; here the
+    // plumbing: rounds, files, index, resume, refusals.
+    const fs::path dir = scratch("flutter");
+    const fs::path study = write_study(dir, "study: {name: flat_flutter}\n"
+                                            "base:\n"
+                                            "  motion: {type: aeroelastic, initial: {alpha_deg: "
+                                            "0.5}}\n"
+                                            "  solver: {dt: 4.0e-3, t_end: 2.5, wake: flat}\n"
+                                            "  output: {wake_every: 0}\n"
+                                            "sweep:\n  grid: {section.mu: [0.05, 0.04]}\n"
+                                            "flutter: {speed: {min: 18.0, max: 30.0}, "
+                                            "tolerance: 0.03}\n");
+    const fs::path out = dir / "out";
+    const std::string args = "run '" + study.string() + "' -o '" + out.string() + "' -j 2";
+    const Result first = run_cli(args);
+    INFO(first.output);
+    REQUIRE(first.code == 0);
+    const auto flutter = read_csv(out / "flutter.csv");
+    REQUIRE(flutter.size() == 3); // header + 2 points
+    const std::size_t evaluations = case_files(out).size();
+    CHECK(evaluations >= 8); // the scan of 3 speeds per point, then at least one round
+    std::size_t counted = 0;
+    for (std::size_t p = 1; p < flutter.size(); ++p) {
+        CHECK(flutter[p][column(flutter, "status")] == "found");
+        CHECK(flutter[p][column(flutter, "kind")] == "flutter");
+        const double u = std::stod(flutter[p][column(flutter, "flutter_speed")]);
+        const double lo = std::stod(flutter[p][column(flutter, "flutter_speed_low")]);
+        const double hi = std::stod(flutter[p][column(flutter, "flutter_speed_high")]);
+        const double ratio = std::stod(flutter[p][column(flutter, "ratio")]);
+        CHECK(lo <= u);
+        CHECK(u <= hi);
+        CHECK(hi - lo <= 0.03 * u);
+        CHECK(std::abs(ratio - 1.0) < 0.05); // coarse: the physics test is elsewhere
+        counted += std::stoul(flutter[p][column(flutter, "n_evaluations")]);
+    }
+    CHECK(counted == evaluations); // every evaluation is a case file of its own
+    {
+        const io::hdf5::File index = io::hdf5::File::open_read_only((out / "study.h5").string());
+        CHECK(index.open_dataset("flow.u_inf").size() == evaluations); // one row per evaluation
+        CHECK(index.open_dataset("response_decay_rate").size() == evaluations);
+        const io::hdf5::Group group = index.open_group("flutter");
+        CHECK(group.open_dataset("point").read<std::int64_t>() == std::vector<std::int64_t>{0, 1});
+        CHECK(group.open_dataset("point").is_scale());
+        CHECK(group.open_dataset("section.mu").read<double>() == std::vector<double>{0.05, 0.04});
+        const std::vector<double> linear =
+            group.open_dataset("linear_flutter_speed").read<double>();
+        CHECK(linear[0] == Approx(23.6385).epsilon(1e-5));
+    }
+    // Resume: the same rounds find every evaluation done.
+    const auto before = inodes(out);
+    const std::string csv_before = slurp(out / "flutter.csv");
+    const Result second = run_cli(args);
+    INFO(second.output);
+    CHECK(second.code == 0);
+    for (const auto& [name, inode] : inodes(out)) CHECK(before.at(name) == inode);
+    CHECK(slurp(out / "flutter.csv") == csv_before);
+    // A flutter study is not sharded (each round needs the one before).
+    CHECK(run_cli(args + " --shard 1/2").code == 2);
+    // plan says what the cases are.
+    const Result plan = run_cli("plan '" + study.string() + "'");
+    CHECK(plan.code == 0);
+    CHECK(plan.output.find("flutter search: the cases below are boundary points") !=
+          std::string::npos);
+}

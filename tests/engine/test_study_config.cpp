@@ -288,3 +288,53 @@ TEST_CASE("an unreadable or empty study file is an InputError without position",
     CHECK_THROWS_AS(io::parse_study_text("", "e.yaml"), io::InputError);
     CHECK_THROWS_AS(io::parse_study_text("# only a comment\n", "e.yaml"), io::InputError);
 }
+
+TEST_CASE("a flutter block: points from the sweep or the base alone, about alpha_e = 0",
+          "[io][study_config][flutter]") {
+    const std::string base = "base:\n"
+                             "  section: {mu: 0.05}\n"
+                             "  motion: {type: aeroelastic, initial: {alpha_deg: 0.5}}\n"
+                             "  solver: {divergence: {max_alpha_deg: 30.0}}\n";
+    // No sweep: one point, the base; defaults of the block.
+    const io::Study one =
+        io::parse_study_text(base + "flutter: {speed: {min: 20.0, max: 30.0}}\n", "one.yaml");
+    REQUIRE(one.flutter);
+    CHECK(one.cases.size() == 1);
+    CHECK(one.flutter->speed_min == 20.0);
+    CHECK(one.flutter->speed_max == 30.0);
+    CHECK(one.flutter->tolerance == 0.01);
+    CHECK(one.flutter->scan == 3);
+    CHECK(one.flutter->max_evaluations == 12);
+    CHECK(one.flutter->max_alpha_deg == 10.0);
+    const model::CaseSpec& p = one.cases[0].spec;
+    CHECK(p.section.equilibrium.alpha_deg == 0.0);    // about alpha_e = 0 unless set
+    CHECK(p.solver.divergence.max_alpha_deg == 10.0); // the smaller guard
+    CHECK(one.resolved_yaml.find("flutter:") != std::string::npos);
+    // A set equilibrium is kept; a sweep gives the points.
+    const io::Study two = io::parse_study_text(
+        base + "sweep:\n  grid: {section.mu: [0.04, 0.06], section.equilibrium.alpha_deg: [1.0]}\n"
+               "flutter: {speed: {min: 20.0, max: 30.0}, tolerance: 0.02, scan: 4, "
+               "max_alpha_deg: 5.0}\n",
+        "two.yaml");
+    REQUIRE(two.cases.size() == 2);
+    CHECK(two.cases[1].spec.section.equilibrium.alpha_deg == 1.0);
+    CHECK(two.cases[1].spec.solver.divergence.max_alpha_deg == 5.0);
+    CHECK(two.flutter->max_evaluations == 12);
+    // The resolved study is a study file with the same points.
+    const io::Study again = io::parse_study_text(two.resolved_yaml, "two.yaml");
+    REQUIRE(again.flutter);
+    CHECK(again.cases.size() == 2);
+    CHECK(again.cases[1].id == two.cases[1].id);
+    CHECK(again.flutter->scan == 4);
+    // Evaluations: the point at one speed; the id changes with the speed, not with the index.
+    const io::StudyCase e = io::flutter_evaluation(two, 1, 23.5, 7);
+    CHECK(e.index == 7);
+    CHECK(e.spec.flow.u_inf == 23.5);
+    CHECK(e.spec.section.mu == 0.06);
+    CHECK(io::flutter_evaluation(two, 1, 23.5, 0).id == e.id);
+    CHECK(io::flutter_evaluation(two, 1, 23.6, 7).id != e.id);
+    CHECK(io::flutter_evaluation(two, 0, 23.5, 7).id != e.id);
+    CHECK(io::flutter_evaluation_keys(two) ==
+          std::vector<std::string>{"section.mu", "section.equilibrium.alpha_deg", "flow.u_inf"});
+    CHECK(e.swept == std::vector<std::string>{"0.06", "1.0", "23.5"});
+}

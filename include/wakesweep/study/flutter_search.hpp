@@ -22,7 +22,8 @@
 //             most tolerance x estimate wide the point is found, otherwise the next round
 //             evaluates the two speeds estimate (1 -+ 0.4 tolerance) that lie inside the
 //             bracket (one when only one does or one evaluation is left, the estimate itself
-//             when neither does). With the decay rate nearly linear in speed near the onset
+//             when neither does), and the bracket's midpoint too when the last round did not
+//             halve the bracket (a skewed estimate: so the bracket at least halves per round). With the decay rate nearly linear in speed near the onset
 //             the next bracket is then the pair itself: two rounds after the scan, typically.
 // The point ends as: found; stable_in_range (every sample stable: no onset up to speed_max);
 // unstable_at_min (the lowest speed is already unstable: the onset is below speed_min);
@@ -118,6 +119,7 @@ class FlutterPointSearch {
     std::vector<FlutterSample> m_samples; // sorted by speed
     FlutterBoundary m_result;
     std::vector<double> m_next;
+    double m_width = std::numeric_limits<double>::infinity(); // bracket width before the last add
 };
 
 struct FlutterRequest {
