@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The run command of README.md: install what is missing, build, run the default study (the
-# paper's cases and a coarse speed sweep) and write its standard figures as PNG.
+# paper's cases and a coarse speed sweep) and the coarse flutter map, and write their
+# figures as PNG into OUT/figures (OUT = out/default unless given).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -9,5 +10,8 @@ out=${1:-out/default}
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release
 cmake --build "$build" -j "$(nproc)" --target wakesweep_cli
 "$build/wakesweep" run configs/default_study.yaml -o "$out" -j "$(nproc)"
-PYTHONPATH="$PWD/postprocess${PYTHONPATH:+:$PYTHONPATH}" /usr/bin/python3 -m wakesweep report "$out"
+"$build/wakesweep" run configs/flutter_map.yaml -o "$out/flutter_map" -j "$(nproc)"
+export PYTHONPATH="$PWD/postprocess${PYTHONPATH:+:$PYTHONPATH}"
+/usr/bin/python3 -m wakesweep report "$out"
+/usr/bin/python3 -m wakesweep plot flutter "$out/flutter_map" -o "$out/figures/flutter_map.png"
 echo "figures: $out/figures/"

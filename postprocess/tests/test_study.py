@@ -175,3 +175,46 @@ def test_swept_columns_of_a_list_sweep():
     grid = pd.DataFrame({"section.mu": [0.05, 0.05, 0.1, 0.1], "flow.u_inf": [1.0, 2, 1, 2]})
     grid.attrs["swept_keys"] = "section.mu,flow.u_inf"
     assert swept_columns(grid) == ["section.mu", "flow.u_inf"]
+
+
+FLAT_FLUTTER = """\
+study: {name: flat_flutter}
+base:
+  motion: {type: aeroelastic, initial: {alpha_deg: 0.5}}
+  solver: {dt: 4.0e-3, t_end: 2.5, wake: flat}
+  output: {wake_every: 0}
+sweep:
+  grid: {section.mu: [0.05, 0.04]}
+flutter: {speed: {min: 18.0, max: 30.0}, tolerance: 0.03}
+"""
+
+
+def test_flutter_study_from_the_cpp_tool(ws_cli, tmp_path):
+    """A flutter search run by `wakesweep run` (flat wake, about a second): load_flutter reads
+    its group on dimension `point`, the evaluations are the index's rows, the map is drawn."""
+    import subprocess
+
+    from conftest import assert_png
+
+    (tmp_path / "flutter.yaml").write_text(FLAT_FLUTTER)
+    out = tmp_path / "out"
+    proc = subprocess.run([str(ws_cli), "run", str(tmp_path / "flutter.yaml"), "-o", str(out),
+                           "-j", "2"], capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    fl = ws.load_flutter(out)
+    assert list(fl["section.mu"]) == [0.05, 0.04]
+    assert list(fl["status"]) == ["found", "found"]
+    assert list(fl["kind"]) == ["flutter", "flutter"]
+    assert fl.attrs["units"]["flutter_speed"] == "m/s"
+    ratio = fl["flutter_speed"] / fl["linear_flutter_speed"]
+    assert ((ratio - 1.0).abs() < 0.05).all()
+    assert (fl["flutter_speed_low"] <= fl["flutter_speed"]).all()
+    assert (fl["flutter_speed"] <= fl["flutter_speed_high"]).all()
+    from wakesweep.plots import flutter_parameter_columns
+    assert flutter_parameter_columns(fl) == ["section.mu"]
+    df = ws.load_study(out)
+    assert len(df) == int(fl["n_evaluations"].sum())
+    assert "flow.u_inf" in df.columns and "response_decay_rate" in df.columns
+    fig_path = tmp_path / "map.png"
+    ws.plot_flutter_map(out, out=fig_path)
+    assert_png(fig_path)

@@ -332,6 +332,18 @@ def plot_flutter_map(flutter, x=None, out=None) -> Figure:
         if lin in df.columns:
             ax.plot(xs, np.asarray(df[lin], dtype=float)[order], "s--", ms=4, color="black",
                     label="linear theory (Theodorsen aerodynamics)")
+        # Points whose onset is a static divergence (flutter_speed NaN there), and the linear
+        # divergence speed, on the speed panel.
+        if base == "flutter_speed" and "divergence_speed" in df.columns:
+            div = np.asarray(df["divergence_speed"], dtype=float)[order]
+            if np.isfinite(div).any():
+                err = _uncertainty(df, "divergence_speed")
+                ax.errorbar(xs, div, yerr=None if err is None else err[order], fmt="v",
+                            ms=6, capsize=3, color="tab:red",
+                            label="nonlinear free wake: divergence (bracket)")
+                if "linear_divergence_speed" in df.columns:
+                    ax.plot(xs, np.asarray(df["linear_divergence_speed"], dtype=float)[order],
+                            ":", color="tab:red", label="linear divergence speed")
         ax.set_ylabel(ylabel)
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize="small")
