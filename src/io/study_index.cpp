@@ -259,8 +259,8 @@ hdf5::DataSet write_column(const hdf5::Location& where, const Column& c) {
 
 // The columns as variables on a netCDF dimension of `where`; a column named like the
 // dimension is its coordinate variable (the dimension scale itself).
-void write_table(const hdf5::Location& where, const std::string& dimension_name,
-                 std::size_t length, const std::vector<Column>& cols) {
+void write_table(const hdf5::Location& where, const std::string& dimension_name, std::size_t length,
+                 const std::vector<Column>& cols) {
     hdf5::DataSet dimension;
     for (const Column& c : cols)
         if (c.name == dimension_name) {

@@ -102,7 +102,7 @@ struct SolverSpec {
     DivergenceSpec divergence;
     KernelKind kernel = KernelKind::direct;
     double fmm_tolerance = 1.0e-10; // FMM error bound per target, relative to sum |terms| [-]
-    int threads = 0; // OpenMP threads of the vortex kernel in this case; 0 = inherit
+    int threads = 0;                // OpenMP threads of the vortex kernel in this case; 0 = inherit
 };
 
 struct OutputSpec {

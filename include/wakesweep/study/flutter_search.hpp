@@ -23,8 +23,9 @@
 //             evaluates the two speeds estimate (1 -+ 0.4 tolerance) that lie inside the
 //             bracket (one when only one does or one evaluation is left, the estimate itself
 //             when neither does), and the bracket's midpoint too when the last round did not
-//             halve the bracket (a skewed estimate: so the bracket at least halves per round). With the decay rate nearly linear in speed near the onset
-//             the next bracket is then the pair itself: two rounds after the scan, typically.
+//             halve the bracket (a skewed estimate: so the bracket at least halves per round). With
+//             the decay rate nearly linear in speed near the onset the next bracket is then the
+//             pair itself: two rounds after the scan, typically.
 // The point ends as: found; stable_in_range (every sample stable: no onset up to speed_max);
 // unstable_at_min (the lowest speed is already unstable: the onset is below speed_min);
 // unconverged (max_evaluations reached; the bracket so far is reported); failed (an
