@@ -7,6 +7,10 @@
 # MODE sigterm:   SIGTERM to the ranks while the study runs (exit 3, index written), then a
 #                 resume under mpirun; every case final, finished ones not re-run, and the
 #                 results bit-identical to an uninterrupted -j 1 run.
+# MODE flutter:   a flutter study (tests/mpi/flutter.yaml beside STUDY) under `mpirun -np 3`:
+#                 the root broadcasts each round's samples, so every rank asks for the same
+#                 next round; cases and boundary (flutter.csv) must equal a -j 1 run's, and a
+#                 second mpirun must find every evaluation done.
 set -euo pipefail
 mode=$1 wakesweep=$2 compare=$3 study=$4 work=$5
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
@@ -63,6 +67,21 @@ sigterm)
     [ "$skipped" -ge 3 ] || fail "the resume re-ran finished cases (skipped $skipped)"
     "$wakesweep" run "$work/long.yaml" -o "$work/j1" -j 1 > "$work/j1.log" 2>&1 || fail "-j 1 reference"
     "$compare" "$work/j1" "$work/out" || fail "interrupted-and-resumed results differ from -j 1"
+    ;;
+flutter)
+    fstudy="$(dirname "$study")/flutter.yaml"
+    "$wakesweep" run "$fstudy" -o "$work/j1" -j 1 > "$work/j1.log" 2>&1 || fail "-j 1 run (see $work/j1.log)"
+    $mpi -np 3 "$wakesweep" run "$fstudy" -o "$work/np3" -j 1 > "$work/np3.log" 2>&1 \
+        || fail "mpirun -np 3 (see $work/np3.log)"
+    grep -q "with 3 ranks" "$work/np3.log" || fail "the run did not use 3 ranks"
+    grep -q "2 of 2 boundary points found" "$work/np3.log" || fail "boundary not found under MPI"
+    "$compare" "$work/j1" "$work/np3" || fail "np 3 cases differ from -j 1"
+    cmp "$work/j1/flutter.csv" "$work/np3/flutter.csv" || fail "the boundary differs from -j 1"
+    before=$(ls -i "$work/np3/cases" | sort)
+    $mpi -np 3 "$wakesweep" run "$fstudy" -o "$work/np3" -j 1 > "$work/np3-again.log" 2>&1 \
+        || fail "second mpirun"
+    [ "$(ls -i "$work/np3/cases" | sort)" = "$before" ] || fail "the second mpirun re-ran cases"
+    cmp "$work/j1/flutter.csv" "$work/np3/flutter.csv" || fail "the resumed boundary differs"
     ;;
 *)
     fail "unknown mode $mode"
