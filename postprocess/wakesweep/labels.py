@@ -59,7 +59,7 @@ HISTORY_LABELS = {
 }
 
 # Keys that never make a useful legend (output and scheduling settings).
-IGNORED_KEYS_PREFIXES = ("output.", "solver.threads", "solver.kernel")
+IGNORED_KEYS_PREFIXES = ("output.", "solver.threads", "solver.kernel", "solver.fmm_tolerance")
 
 
 def _guess_unit(key: str) -> str:

@@ -323,6 +323,7 @@ NumberStatus parse_int(std::string_view text, int& value) {
 // mantissa ("1.0", "1.0e-05", not "1", "1e-05") so that YAML 1.1 readers such as PyYAML see a
 // float too (they need the dot), and an integral value still reads as a double.
 std::string format_real(double value) {
+    if (value == 0.0) value = 0.0; // -0.0 is the same case as 0.0: same text, same id
     std::string text = fmt::format("{}", value);
     if (!std::isfinite(value)) return text; // never parsed back: input rejects non-finite values
     const std::size_t exponent = text.find('e');

@@ -201,6 +201,16 @@ TEST_CASE("ids are stable across parses and across reordering of YAML keys", "[i
         "sweep:\n  list:\n    - {flow.u_inf: 5.0, section.mu: 0.05}\n",
         "d.yaml");
     CHECK(cadence.cases[0].id == s1.cases[0].id);
+    // -0.0 and 0.0 are the same value, so the same case.
+    const auto with_beta = [](const char* beta) {
+        return io::parse_study_text(std::string("base: {flow: {beta_deg: ") + beta +
+                                        "}}\nsweep: {list: [{flow.u_inf: 5.0}]}\n",
+                                    "e.yaml")
+            .cases[0]
+            .id;
+    };
+    CHECK(with_beta("-0.0") == with_beta("0.0"));
+    CHECK(with_beta("-0.5") != with_beta("0.5"));
 }
 
 TEST_CASE("the resolved study is a study file that gives the same cases", "[io][study_config]") {
