@@ -157,7 +157,7 @@ void FlutterPointSearch::update() {
         if (s.status == model::CaseStatus::failed || s.status == model::CaseStatus::interrupted) {
             r.status = FlutterStatus::failed;
             r.message = fmt::format(
-                "the evaluation at u_inf = {} m/s {}: {}", s.speed,
+                "the evaluation at u_inf = {:.6g} m/s {}: {}", s.speed,
                 s.status == model::CaseStatus::failed ? "failed" : "was interrupted", s.message);
             return;
         }
@@ -165,7 +165,7 @@ void FlutterPointSearch::update() {
     if (first_unstable == m_samples.end()) {
         r.status = FlutterStatus::stable_in_range;
         r.speed_low = m_samples.back().speed;
-        r.message = fmt::format("stable up to {} m/s, the top of the search range (least decay "
+        r.message = fmt::format("stable up to {:.6g} m/s, the top of the search range (least decay "
                                 "rate there {:.4g} 1/s)",
                                 r.speed_low, m_samples.back().decay_rate);
         return;
@@ -175,8 +175,9 @@ void FlutterPointSearch::update() {
     r.speed_high = high.speed;
     if (first_unstable == m_samples.begin()) {
         r.status = FlutterStatus::unstable_at_min;
-        r.message = fmt::format("already unstable ({}) at {} m/s, the bottom of the search range",
-                                to_string(r.kind), high.speed);
+        r.message =
+            fmt::format("already unstable ({}) at {:.6g} m/s, the bottom of the search range",
+                        to_string(r.kind), high.speed);
         return;
     }
     const FlutterSample& low = *(first_unstable - 1);
@@ -204,7 +205,7 @@ void FlutterPointSearch::update() {
         }
     }
     const std::string bracket =
-        fmt::format("{} between {} and {} m/s", to_string(r.kind), low.speed, high.speed);
+        fmt::format("{} between {:.6g} and {:.6g} m/s", to_string(r.kind), low.speed, high.speed);
     if (width <= set.tolerance * e) {
         r.status = FlutterStatus::found;
         r.message = fmt::format("onset {} ({} evaluations)", bracket, m_samples.size());
