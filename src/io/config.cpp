@@ -323,7 +323,6 @@ NumberStatus parse_int(std::string_view text, int& value) {
 // mantissa ("1.0", "1.0e-05", not "1", "1e-05") so that YAML 1.1 readers such as PyYAML see a
 // float too (they need the dot), and an integral value still reads as a double.
 std::string format_real(double value) {
-    if (value == 0.0) value = 0.0; // -0.0 is the same case as 0.0: same text, same id
     std::string text = fmt::format("{}", value);
     if (!std::isfinite(value)) return text; // never parsed back: input rejects non-finite values
     const std::size_t exponent = text.find('e');
@@ -699,6 +698,9 @@ Parameters flatten(const model::CaseSpec& spec) {
 Parameters canonical_parameters(const model::CaseSpec& spec) {
     Parameters out = flatten(spec);
     std::erase_if(out, [](const auto& kv) { return kv.first.rfind("output.", 0) == 0; });
+    // -0.0 is the same case as 0.0 (to_yaml keeps the sign: a file reads back bit for bit).
+    for (auto& kv : out)
+        if (kv.second == "-0.0") kv.second = "0.0";
     return out;
 }
 

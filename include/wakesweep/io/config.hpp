@@ -61,7 +61,8 @@ std::string to_yaml(const model::CaseSpec& spec);
 Parameters flatten(const model::CaseSpec& spec);
 
 // flatten() without the output.* keys: the parameters that define the physics and numerics
-// of a case (what the study hashes into a case id; output cadence does not change a case).
+// of a case (what the study hashes into a case id; output cadence does not change a case);
+// -0.0 is written as 0.0 there, the same case.
 Parameters canonical_parameters(const model::CaseSpec& spec);
 
 // Sets dotted_key (e.g. "section.chord") in a case YAML tree to value, creating intermediate
