@@ -2,7 +2,8 @@
 # nonlinear free-wake runs, fine: tolerance 0.2 %, u dt / l about 0.024, 4 s records (the fit
 # window is the second half). Linear theory: p-k 23.6385 m/s at 3.619 Hz, divergence
 # 24.8365 m/s (`wakesweep linear`). tests/validation/test_flutter_boundary.cpp runs the
-# coarse version of this search; docs/validation.md has the result of this one.
+# coarse version of this search. Result (docs/validation.md): 23.676 +- 0.019 m/s at
+# 3.616 Hz, ratio 1.0016 to p-k; 6 evaluations, about 4.5 minutes on 2 cores.
 study: {name: flutter_paper_section}
 base:
   section: {chord: 1.0, sigma: 0.1, mu: 0.05, f_x_hz: 12.5, f_z_hz: 2.5, f_alpha_hz: 5.0}
