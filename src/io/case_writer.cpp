@@ -218,8 +218,12 @@ struct CaseWriter::Impl {
           snapshots(wake_group, k_snapshot_columns, "snapshot", false, opts.snapshot_chunk),
           vortices(wake_group, k_vortex_columns, "vortex", false, opts.vortex_chunk) {}
 
-    static void flush_if_full(Table& table) {
-        if (table.full()) table.flush(false);
+    // A full buffer goes to HDF5 and HDF5's caches to the file, so that a long case's .part
+    // grows as it runs (progress can be watched; the data is on disk, once per chunk).
+    void flush_if_full(Table& table) {
+        if (!table.full()) return;
+        table.flush(false);
+        file.flush();
     }
 
     void close() {

@@ -370,6 +370,18 @@ TEST_CASE("case file: a short case gets chunks of its own size, an empty one sti
     CHECK(file.string_attribute("status") == "failed");
 }
 
+TEST_CASE("case file: the .part grows as a long case runs (one chunk at a time)",
+          "[io][case_writer]") {
+    // Each full buffer is written and the file flushed, so the data of a running case is on
+    // disk (before, HDF5 kept it in its chunk cache until close: a 70-minute case's .part
+    // stayed at 96 bytes). 2000 rows of 17 columns in chunks of 64 rows: about 270 kB.
+    const fs::path dir = scratch("growing");
+    io::CaseWriter writer((dir / "case.h5").string(), {.history_chunk = 64, .durable = false});
+    feed(writer, 2000);
+    CHECK(fs::file_size(writer.part_path()) > 200'000);
+    writer.abort();
+}
+
 TEST_CASE("case file: abort and an unfinished writer remove the .part", "[io][case_writer]") {
     const fs::path dir = scratch("abort");
     const fs::path path = dir / "case.h5";

@@ -48,7 +48,8 @@ class CaseWriter final : public model::Observer {
     CaseWriter(const CaseWriter&) = delete;
     CaseWriter& operator=(const CaseWriter&) = delete;
 
-    // Buffered; HDF5 is written once every history_chunk rows (or vortex_chunk vortices).
+    // Buffered; HDF5 is written, and the file flushed (H5Fflush), once every history_chunk rows
+    // (or snapshot_chunk snapshots, vortex_chunk vortices).
     void history(const model::HistorySample& sample) override;
     // x, z and gamma must have one length (std::invalid_argument otherwise).
     void wake(const model::WakeSnapshot& snapshot) override;
