@@ -43,11 +43,22 @@ constexpr std::array<MetricInfo, 20> k_metrics{{
     {"linear_divergence_speed", "m/s", "static divergence speed of the section (linear theory)"},
 }};
 
-void history_metrics(std::span<const double> time, std::span<const double> q, double* out) {
+// The three histories (Hx, Hz, alpha) on a uniform grid, each resampled once for every metric
+// that needs it; status invalid_argument for a history whose length is not the time's.
+using Uniform = std::array<ResampledSignal, 3>;
+
+Uniform resample_all(const Histories& h) {
+    const std::span<const double> series[3] = {h.Hx, h.Hz, h.alpha};
+    Uniform out;
+    for (std::size_t d = 0; d < 3; ++d)
+        if (series[d].size() == h.time.size()) out[d] = resample_uniform(h.time, series[d]);
+    return out;
+}
+
+void history_metrics(std::span<const double> q, const ResampledSignal& r, double* out) {
     out[0] = out[1] = out[2] = k_nan;
     if (q.empty()) return;
     out[0] = q.back();
-    const ResampledSignal r = resample_uniform(time, q);
     if (r.status != FitStatus::ok) return;
     const UniformSignal s = r.view();
     const double t_last = s.t0 + s.dt * static_cast<double>(s.values.size() - 1);
@@ -61,9 +72,8 @@ void history_metrics(std::span<const double> time, std::span<const double> q, do
     out[2] = peak_deviation(s, 0.0).value;
 }
 
-void mode_metrics(std::span<const double> time, std::span<const double> q, double* out) {
+void mode_metrics(const ResampledSignal& r, double* out) {
     out[0] = out[1] = k_nan;
-    const ResampledSignal r = resample_uniform(time, q);
     if (r.status != FitStatus::ok) return;
     ModeFitOptions options;
     options.non_finite = NonFinitePolicy::truncate;
@@ -74,35 +84,36 @@ void mode_metrics(std::span<const double> time, std::span<const double> q, doubl
     }
 }
 
-} // namespace
-
-std::optional<DampedMode> least_damped_response(const model::CaseSpec& spec, const Histories& h) {
+std::optional<DampedMode> least_damped(const model::CaseSpec& spec, const Uniform& r) {
     // Lag is left out when plunge or pitch moves: linear theory uncouples it, and an undamped
     // lag spring rings at a decay rate of zero that would read as "not decaying".
     const bool z = spec.motion.free.z, alpha = spec.motion.free.alpha;
     const bool x = spec.motion.free.x && !z && !alpha;
-    const std::span<const double> series[3] = {h.Hx, h.Hz, h.alpha};
     const bool use[3] = {x, z, alpha};
     std::optional<DampedMode> least;
     for (std::size_t d = 0; d < 3; ++d) {
-        if (!use[d] || series[d].size() != h.time.size() || h.time.size() < 2) continue;
-        const ResampledSignal r = resample_uniform(h.time, series[d]);
-        if (r.status != FitStatus::ok) continue;
+        if (!use[d] || r[d].status != FitStatus::ok) continue;
         // The second half of the finite part of the record: the initial transient (the
         // well-damped plunge mode, the wake's start-up) has died out there.
         std::size_t finite = 0;
-        while (finite < r.values.size() && std::isfinite(r.values[finite])) ++finite;
+        while (finite < r[d].values.size() && std::isfinite(r[d].values[finite])) ++finite;
         if (finite < 2 * k_min_fit_samples) continue;
         ModeFitOptions options;
-        options.t_start = r.t0 + 0.5 * r.dt * static_cast<double>(finite - 1);
+        options.t_start = r[d].t0 + 0.5 * r[d].dt * static_cast<double>(finite - 1);
         options.non_finite = NonFinitePolicy::truncate;
-        const ModeFit fit = fit_damped_modes(r.view(), options);
+        const ModeFit fit = fit_damped_modes(r[d].view(), options);
         ModeBand band;
         band.include_aperiodic = true;
         const std::optional<DampedMode> mode = least_damped_mode(fit, band, 0.01);
         if (mode && (!least || mode->decay_rate < least->decay_rate)) least = mode;
     }
     return least;
+}
+
+} // namespace
+
+std::optional<DampedMode> least_damped_response(const model::CaseSpec& spec, const Histories& h) {
+    return least_damped(spec, resample_all(h));
 }
 
 std::span<const MetricInfo> metric_info() {
@@ -136,16 +147,6 @@ LinearSpeeds linear_speeds(const model::CaseSpec& spec) {
     return out;
 }
 
-namespace {
-void response_metrics(const model::CaseSpec& spec, const Histories& h, double* out) {
-    out[0] = out[1] = k_nan;
-    if (const std::optional<DampedMode> mode = least_damped_response(spec, h)) {
-        out[0] = mode->decay_rate;
-        out[1] = mode->frequency_hz;
-    }
-}
-} // namespace
-
 std::vector<double> compute_metrics(const model::CaseSpec& spec, const Histories& h,
                                     const LinearSpeeds& linear) {
     std::vector<double> out(k_metrics.size(), k_nan);
@@ -153,12 +154,18 @@ std::vector<double> compute_metrics(const model::CaseSpec& spec, const Histories
         const std::span<const double> series[3] = {h.Hx, h.Hz, h.alpha};
         const bool aeroelastic = spec.motion.type == model::MotionType::aeroelastic;
         const bool free[3] = {spec.motion.free.x, spec.motion.free.z, spec.motion.free.alpha};
+        const Uniform uniform = resample_all(h);
         for (std::size_t d = 0; d < 3; ++d) {
             if (series[d].size() != h.time.size()) continue;
-            history_metrics(h.time, series[d], &out[3 * d]);
-            if (aeroelastic && free[d]) mode_metrics(h.time, series[d], &out[9 + 2 * d]);
+            history_metrics(series[d], uniform[d], &out[3 * d]);
+            if (aeroelastic && free[d]) mode_metrics(uniform[d], &out[9 + 2 * d]);
         }
-        if (aeroelastic) response_metrics(spec, h, &out[15]);
+        if (aeroelastic) {
+            if (const std::optional<DampedMode> mode = least_damped(spec, uniform)) {
+                out[15] = mode->decay_rate;
+                out[16] = mode->frequency_hz;
+            }
+        }
         out[17] = linear.flutter_speed;
         out[18] = linear.flutter_frequency_hz;
         out[19] = linear.divergence_speed;
