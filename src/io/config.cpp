@@ -675,16 +675,7 @@ model::CaseSpec parse_case_text(const std::string& text, const std::string& file
 }
 
 model::CaseSpec load_case_file(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in)
-        throw InputError(path, 0, 0,
-                         fmt::format("cannot open the case file ({})", std::strerror(errno)),
-                         "a readable YAML case file");
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (in.bad())
-        throw InputError(path, 0, 0, "cannot read the case file", "a readable YAML case file");
-    return parse_case_text(text.str(), path);
+    return parse_case_text(detail::read_input_file(path, "case"), path);
 }
 
 Parameters flatten(const model::CaseSpec& spec) {

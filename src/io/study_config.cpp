@@ -619,6 +619,17 @@ std::string settings_text(const std::vector<study::Setting>& settings,
     return out;
 }
 
+// The canonical value text (flatten's) of each of `keys` in the case, in the order of `keys`.
+std::vector<std::string> swept_values(const model::CaseSpec& spec,
+                                      const std::vector<std::string>& keys) {
+    const Parameters all = flatten(spec);
+    std::vector<std::string> out;
+    for (const std::string& key : keys)
+        for (const auto& [name, value] : all)
+            if (name == key) out.push_back(value);
+    return out;
+}
+
 // The `flutter:` block (grammar in study_config.hpp).
 study::FlutterSettings read_flutter(const Entry& block, const std::string& file) {
     const std::string expected =
@@ -875,10 +886,7 @@ Study parse_study_text(const std::string& text, const std::string& filename) {
                                     first->second, k, c.id),
                  "every case of a study to differ in a key that defines it");
         }
-        const Parameters all = flatten(c.spec);
-        for (const std::string& key : study.swept_keys)
-            for (const auto& [name, value] : all)
-                if (name == key) c.swept.push_back(value);
+        c.swept = swept_values(c.spec, study.swept_keys);
         study.cases.push_back(std::move(c));
     }
 
@@ -921,10 +929,7 @@ StudyCase flutter_evaluation(const Study& study, std::size_t point, double speed
     c.spec = study.cases[point].spec;
     c.spec.flow.u_inf = speed;
     c.id = study::case_hash(canonical_parameters(c.spec));
-    const Parameters all = flatten(c.spec);
-    for (const std::string& key : flutter_evaluation_keys(study))
-        for (const auto& [name, value] : all)
-            if (name == key) c.swept.push_back(value);
+    c.swept = swept_values(c.spec, flutter_evaluation_keys(study));
     return c;
 }
 
@@ -935,16 +940,7 @@ std::vector<std::string> flutter_evaluation_keys(const Study& study) {
 }
 
 Study load_study(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in)
-        throw InputError(path, 0, 0,
-                         fmt::format("cannot open the study file ({})", std::strerror(errno)),
-                         "a readable YAML study file");
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (in.bad())
-        throw InputError(path, 0, 0, "cannot read the study file", "a readable YAML study file");
-    return parse_study_text(text.str(), path);
+    return parse_study_text(detail::read_input_file(path, "study"), path);
 }
 
 } // namespace wakesweep::io

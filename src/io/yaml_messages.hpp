@@ -1,12 +1,17 @@
 #pragma once
 // Message helpers shared by the case-file and study-file parsers (private to io): the
-// located InputError, a node's position and a short description of what a node is.
+// located InputError, a node's position, a short description of what a node is, and the
+// reading of an input file.
 
 #include "wakesweep/io/input_error.hpp"
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -47,6 +52,22 @@ inline std::string join(const std::vector<std::string>& items) {
     std::string out;
     for (const std::string& item : items) out += (out.empty() ? "" : ", ") + item;
     return out;
+}
+
+// The whole text of an input file; an InputError without position when it cannot be opened or
+// read. `kind` names the file in messages ("case", "study").
+inline std::string read_input_file(const std::string& path, const char* kind) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in)
+        throw InputError(path, 0, 0,
+                         fmt::format("cannot open the {} file ({})", kind, std::strerror(errno)),
+                         fmt::format("a readable YAML {} file", kind));
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (in.bad())
+        throw InputError(path, 0, 0, fmt::format("cannot read the {} file", kind),
+                         fmt::format("a readable YAML {} file", kind));
+    return text.str();
 }
 
 } // namespace wakesweep::io::detail
