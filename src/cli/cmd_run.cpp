@@ -175,13 +175,15 @@ int run_flutter(const io::Study& s, const fs::path& dir, const RunCases& run_cas
         io::Study index = s;
         index.swept_keys = io::flutter_evaluation_keys(s);
         index.cases = evaluations;
-        const io::FlutterIndex boundary{&s, search.boundaries};
+        io::FlutterIndex boundary{&s, search.boundaries, {}};
+        for (const io::StudyCase& point : s.cases)
+            boundary.linear.push_back(study::linear_onset(point.spec));
         io::write_study_index(dir.string(), index, rows, &boundary);
         std::size_t found = 0;
         for (std::size_t p = 0; p < s.cases.size(); ++p) {
             const study::FlutterBoundary& b = search.boundaries[p];
             found += b.status == study::FlutterStatus::found ? 1 : 0;
-            const study::LinearOnset linear = study::linear_onset(s.cases[p].spec);
+            const study::LinearOnset& linear = boundary.linear[p];
             std::string where;
             for (std::size_t k = 0; k < s.swept_keys.size(); ++k)
                 where += fmt::format("{}{} = {}", where.empty() ? "" : ", ", s.swept_keys[k],

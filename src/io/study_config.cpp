@@ -700,10 +700,11 @@ study::FlutterSettings read_flutter(const Entry& block, const std::string& file)
     return f;
 }
 
-// A boundary point of a flutter study: an aeroelastic case, about alpha_e = 0 unless set,
-// with something to decay from.
-void check_flutter_point(model::CaseSpec& spec, const study::FlutterSettings& flutter,
-                         const std::string& file, const Entry& block, const std::string& where) {
+// Checks and completes a boundary point of a flutter study: an aeroelastic case with something
+// to decay from, set about alpha_e = 0 unless given, its divergence guard at most
+// flutter.max_alpha_deg.
+void prepare_flutter_point(model::CaseSpec& spec, const study::FlutterSettings& flutter,
+                           const std::string& file, const Entry& block, const std::string& where) {
     if (spec.motion.type != model::MotionType::aeroelastic)
         fail(file, block.key.Mark(),
              fmt::format("a flutter search needs an aeroelastic case{}, got motion.type "
@@ -866,11 +867,11 @@ Study parse_study_text(const std::string& text, const std::string& filename) {
                              e.expected());
         }
         if (study.flutter)
-            check_flutter_point(c.spec, *study.flutter, filename, *flutter_entry,
-                                sweep_entry != nullptr
-                                    ? fmt::format(" (case #{} of the sweep: {})", k,
-                                                  settings_text(settings, values))
-                                    : std::string());
+            prepare_flutter_point(c.spec, *study.flutter, filename, *flutter_entry,
+                                  sweep_entry != nullptr
+                                      ? fmt::format(" (case #{} of the sweep: {})", k,
+                                                    settings_text(settings, values))
+                                      : std::string());
         const Parameters parameters = canonical_parameters(c.spec);
         c.id = study::case_hash(parameters);
         if (const auto [first, inserted] = by_id.emplace(c.id, k); !inserted) {

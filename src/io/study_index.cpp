@@ -178,7 +178,7 @@ std::vector<Column> flutter_columns(const FlutterIndex& f) {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     for (std::size_t p = 0; p < s.cases.size(); ++p) {
         const study::FlutterBoundary& b = f.boundaries[p];
-        const study::LinearOnset linear = study::linear_onset(s.cases[p].spec);
+        const study::LinearOnset& linear = f.linear[p];
         const bool divergence = b.kind == study::OnsetKind::divergence;
         status.texts.push_back(study::to_string(b.status));
         kind.texts.push_back(study::to_string(b.kind));
@@ -349,9 +349,11 @@ void write_study_index(const std::string& directory, const Study& study,
                        const FlutterIndex* flutter) {
     if (rows.size() != study.cases.size())
         throw std::invalid_argument("write_study_index: one row per case expected");
-    if (flutter != nullptr &&
-        (flutter->points == nullptr || flutter->boundaries.size() != flutter->points->cases.size()))
-        throw std::invalid_argument("write_study_index: one boundary per flutter point expected");
+    if (flutter != nullptr && (flutter->points == nullptr ||
+                               flutter->boundaries.size() != flutter->points->cases.size() ||
+                               flutter->linear.size() != flutter->points->cases.size()))
+        throw std::invalid_argument(
+            "write_study_index: one boundary and one linear reference per flutter point expected");
     const std::vector<Column> cols = columns(study, rows);
     std::vector<Column> flutter_cols;
     if (flutter != nullptr) flutter_cols = flutter_columns(*flutter);

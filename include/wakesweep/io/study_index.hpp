@@ -42,10 +42,12 @@
 
 namespace wakesweep::io {
 
-// The boundary of a flutter study: its points (the Study as read) and one result per point.
+// The boundary of a flutter study: its points (the Study as read), one result and the linear
+// reference (study::linear_onset) per point.
 struct FlutterIndex {
     const Study* points = nullptr;
     std::vector<study::FlutterBoundary> boundaries;
+    std::vector<study::LinearOnset> linear;
 };
 
 // rows: one per case of `study` (nullopt = pending); for a flutter study `study` lists the
