@@ -17,6 +17,7 @@
 #include <catch2/catch.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include "support/bad_input_corpus.hpp"
 #include "wakesweep/io/config.hpp"
 #include "wakesweep/io/input_error.hpp"
 #include "wakesweep/model/case_spec.hpp"
@@ -490,54 +491,20 @@ TEST_CASE("more rejected values (inline)", "[io][config]") {
     }
 }
 
-// The corpus: each file in tests/engine/data/bad_cases starts with
-//   # expect: LINE:COL
-//   # message: <substring> | <substring> ...
-// and must be rejected at exactly that position with every substring in the message.
+// The corpus (tests/support/bad_input_corpus.hpp): every file in tests/engine/data/bad_cases
+// must be rejected at the position and with the message its header states.
 TEST_CASE("every file of the bad-case corpus is rejected at the stated position", "[io][config]") {
-    std::vector<fs::path> files;
-    for (const auto& entry : fs::directory_iterator(k_data_dir / "bad_cases"))
-        if (entry.path().extension() == ".yaml") files.push_back(entry.path());
-    std::sort(files.begin(), files.end());
+    const std::vector<fs::path> files = wakesweep::testing::corpus_files(k_data_dir / "bad_cases");
     REQUIRE(files.size() >= 45); // the corpus is there (one file per error kind)
-
     for (const fs::path& path : files) {
         INFO(path.filename().string());
-        std::ifstream in(path);
-        std::string first, second;
-        std::getline(in, first);
-        std::getline(in, second);
-        int line = 0;
-        int column = 0;
-        char colon = 0;
-        std::istringstream expect(first);
-        std::string hash, label;
-        expect >> hash >> label >> line >> colon >> column;
-        REQUIRE((hash == "#" && label == "expect:" && colon == ':' && line > 0 && column > 0));
-        const std::string prefix = "# message: ";
-        REQUIRE(second.rfind(prefix, 0) == 0);
-        std::vector<std::string> messages;
-        std::stringstream rest(second.substr(prefix.size()));
-        for (std::string part; std::getline(rest, part, '|');) {
-            part.erase(0, part.find_first_not_of(' '));
-            part.erase(part.find_last_not_of(' ') + 1);
-            messages.push_back(part);
-        }
-        REQUIRE_FALSE(messages.empty());
-
+        const wakesweep::testing::ExpectedError expected =
+            wakesweep::testing::read_expected_error(path);
         try {
             io::load_case_file(path.string());
             FAIL("accepted a bad case file");
         } catch (const InputError& e) {
-            const std::string what = e.what();
-            INFO(what);
-            CHECK(e.line() == line);
-            CHECK(e.column() == column);
-            CHECK(what.rfind(path.string() + ":" + std::to_string(line) + ":" +
-                                 std::to_string(column) + ": error: ",
-                             0) == 0);
-            for (const std::string& message : messages)
-                CHECK(what.find(message) != std::string::npos);
+            wakesweep::testing::check_rejection(e, path, expected);
         }
     }
 }

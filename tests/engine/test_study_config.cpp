@@ -3,6 +3,7 @@
 // (DIR/study.yaml) giving the same cases again, and the bad-study corpus in
 // tests/engine/data/bad_studies, each file rejected at the position its header states.
 
+#include "support/bad_input_corpus.hpp"
 #include "wakesweep/io/config.hpp"
 #include "wakesweep/io/study_config.hpp"
 #include "wakesweep/study/doe.hpp"
@@ -236,52 +237,20 @@ TEST_CASE("a study of ten thousand cases is expanded and validated quickly", "[i
     CHECK(s.cases.size() == 10000);
 }
 
-// The corpus: each file in tests/engine/data/bad_studies starts with
-//   # expect: LINE:COL
-//   # message: <substring> | <substring> ...
-// and must be rejected at exactly that position with every substring in the message.
+// The corpus (tests/support/bad_input_corpus.hpp): every file in tests/engine/data/bad_studies
+// must be rejected at the position and with the message its header states.
 TEST_CASE("every file of the bad-study corpus is rejected at the stated position",
           "[io][study_config]") {
-    std::vector<fs::path> files;
-    for (const auto& entry : fs::directory_iterator(k_data_dir / "bad_studies"))
-        if (entry.path().extension() == ".yaml") files.push_back(entry.path());
-    std::sort(files.begin(), files.end());
+    const std::vector<fs::path> files = testing::corpus_files(k_data_dir / "bad_studies");
     REQUIRE(files.size() >= 55);
     for (const fs::path& path : files) {
         INFO(path.filename().string());
-        std::ifstream in(path);
-        std::string first, second;
-        std::getline(in, first);
-        std::getline(in, second);
-        int line = 0;
-        int column = 0;
-        char colon = 0;
-        std::istringstream expect(first);
-        std::string hash, label;
-        expect >> hash >> label >> line >> colon >> column;
-        REQUIRE((hash == "#" && label == "expect:" && colon == ':' && line > 0 && column > 0));
-        const std::string prefix = "# message: ";
-        REQUIRE(second.rfind(prefix, 0) == 0);
-        std::vector<std::string> messages;
-        std::stringstream rest(second.substr(prefix.size()));
-        for (std::string part; std::getline(rest, part, '|');) {
-            part.erase(0, part.find_first_not_of(' '));
-            part.erase(part.find_last_not_of(' ') + 1);
-            messages.push_back(part);
-        }
+        const testing::ExpectedError expected = testing::read_expected_error(path);
         try {
             io::load_study(path.string());
             FAIL("accepted a bad study file");
         } catch (const io::InputError& e) {
-            INFO(e.what());
-            CHECK(e.file() == path.string());
-            CHECK(e.line() == line);
-            CHECK(e.column() == column);
-            const std::string what = e.what();
-            CHECK(what.rfind(path.string() + ":" + std::to_string(line) + ":" +
-                                 std::to_string(column) + ": error: ",
-                             0) == 0);
-            for (const std::string& m : messages) CHECK(what.find(m) != std::string::npos);
+            testing::check_rejection(e, path, expected);
         }
     }
 }
