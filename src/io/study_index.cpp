@@ -45,69 +45,15 @@ struct Column {
     std::vector<std::string> texts;
 };
 
-void swept_columns(const Study& s, std::vector<Column>& out);
-
-std::vector<Column> columns(const Study& s,
-                            const std::vector<std::optional<study::CaseResult>>& rows) {
-    const std::size_t n = s.cases.size();
-    const double nan = std::numeric_limits<double>::quiet_NaN();
-    std::vector<Column> out;
-    Column index{"index",
-                 "1",
-                 "position of the case in the sweep's expansion order",
-                 Column::Kind::integer,
-                 {},
-                 {},
-                 {}};
-    Column id{"id",
-              "",
-              "case id: FNV-1a 64 hash of the canonical parameters; file cases/<id>.h5",
-              Column::Kind::text,
-              {},
-              {},
-              {}};
-    Column status{"status",
-                  "",
-                  "completed | diverged | failed | interrupted | pending",
-                  Column::Kind::text,
-                  {},
-                  {},
-                  {}};
-    Column message{"message", "", "why the case ended", Column::Kind::text, {}, {}, {}};
-    Column wall{"wall_time", "s", "wall time of the simulation", Column::Kind::real, {}, {}, {}};
-    Column steps{"steps", "1", "time steps taken", Column::Kind::integer, {}, {}, {}};
-    for (std::size_t i = 0; i < n; ++i) {
-        const std::optional<study::CaseResult>& r = rows[i];
-        index.integers.push_back(static_cast<std::int64_t>(s.cases[i].index));
-        id.texts.push_back(s.cases[i].id);
-        status.texts.push_back(r ? model::to_string(r->status) : "pending");
-        message.texts.push_back(r ? r->message : "");
-        wall.reals.push_back(r ? r->wall_time : nan);
-        steps.integers.push_back(r ? r->steps : 0);
-    }
-    out.push_back(std::move(index));
-    out.push_back(std::move(id));
-    out.push_back(std::move(status));
-    out.push_back(std::move(message));
-    out.push_back(std::move(wall));
-    out.push_back(std::move(steps));
-    swept_columns(s, out);
-    const auto info = study::metric_info();
-    for (std::size_t m = 0; m < info.size(); ++m) {
-        Column c{info[m].name, info[m].units, info[m].long_name, Column::Kind::real, {}, {}, {}};
-        for (std::size_t i = 0; i < n; ++i) {
-            const std::optional<study::CaseResult>& r = rows[i];
-            c.reals.push_back(r && m < r->metrics.size() ? r->metrics[m] : nan);
-        }
-        out.push_back(std::move(c));
-    }
-    return out;
-}
-
 // Column of reals / integers / texts.
 Column real_column(std::string name, std::string units, std::string long_name) {
     Column c;
     c.name = std::move(name), c.units = std::move(units), c.long_name = std::move(long_name);
+    return c;
+}
+Column integer_column(std::string name, std::string units, std::string long_name) {
+    Column c = real_column(std::move(name), std::move(units), std::move(long_name));
+    c.kind = Column::Kind::integer;
     return c;
 }
 Column text_column(std::string name, std::string long_name) {
@@ -134,11 +80,51 @@ void swept_columns(const Study& s, std::vector<Column>& out) {
     }
 }
 
+std::vector<Column> columns(const Study& s,
+                            const std::vector<std::optional<study::CaseResult>>& rows) {
+    const std::size_t n = s.cases.size();
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    std::vector<Column> out;
+    Column index =
+        integer_column("index", "1", "position of the case in the sweep's expansion order");
+    Column id = text_column(
+        "id", "case id: FNV-1a 64 hash of the canonical parameters; file cases/<id>.h5");
+    Column status = text_column("status", "completed | diverged | failed | interrupted | pending");
+    Column message = text_column("message", "why the case ended");
+    Column wall = real_column("wall_time", "s", "wall time of the simulation");
+    Column steps = integer_column("steps", "1", "time steps taken");
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::optional<study::CaseResult>& r = rows[i];
+        index.integers.push_back(static_cast<std::int64_t>(s.cases[i].index));
+        id.texts.push_back(s.cases[i].id);
+        status.texts.push_back(r ? model::to_string(r->status) : "pending");
+        message.texts.push_back(r ? r->message : "");
+        wall.reals.push_back(r ? r->wall_time : nan);
+        steps.integers.push_back(r ? r->steps : 0);
+    }
+    out.push_back(std::move(index));
+    out.push_back(std::move(id));
+    out.push_back(std::move(status));
+    out.push_back(std::move(message));
+    out.push_back(std::move(wall));
+    out.push_back(std::move(steps));
+    swept_columns(s, out);
+    const auto info = study::metric_info();
+    for (std::size_t m = 0; m < info.size(); ++m) {
+        Column c = real_column(info[m].name, info[m].units, info[m].long_name);
+        for (std::size_t i = 0; i < n; ++i) {
+            const std::optional<study::CaseResult>& r = rows[i];
+            c.reals.push_back(r && m < r->metrics.size() ? r->metrics[m] : nan);
+        }
+        out.push_back(std::move(c));
+    }
+    return out;
+}
+
 std::vector<Column> flutter_columns(const FlutterIndex& f) {
     const Study& s = *f.points;
     std::vector<Column> out;
-    Column point = real_column("point", "1", "boundary point: the case of the sweep searched");
-    point.kind = Column::Kind::integer;
+    Column point = integer_column("point", "1", "boundary point: the case of the sweep searched");
     Column id = text_column("id", "id of the point's base case (its flow.u_inf is searched)");
     for (std::size_t p = 0; p < s.cases.size(); ++p) {
         point.integers.push_back(static_cast<std::int64_t>(s.cases[p].index));
@@ -151,8 +137,7 @@ std::vector<Column> flutter_columns(const FlutterIndex& f) {
         "status", "found | stable_in_range | unstable_at_min | unconverged | failed | searching");
     Column kind = text_column("kind", "onset: flutter | divergence | unknown | none");
     Column message = text_column("message", "what the search found, or why not");
-    Column evaluations = real_column("n_evaluations", "1", "cases run for this point");
-    evaluations.kind = Column::Kind::integer;
+    Column evaluations = integer_column("n_evaluations", "1", "cases run for this point");
     Column fs = real_column("flutter_speed", "m/s",
                             "flutter onset speed from the nonlinear free-wake runs");
     Column fsu = real_column("flutter_speed_uncertainty", "m/s",
