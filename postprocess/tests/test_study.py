@@ -177,16 +177,6 @@ def test_swept_columns_of_a_list_sweep():
     assert swept_columns(grid) == ["section.mu", "flow.u_inf"]
 
 
-FLAT_FLUTTER = """\
-study: {name: flat_flutter}
-base:
-  motion: {type: aeroelastic, initial: {alpha_deg: 0.5}}
-  solver: {dt: 4.0e-3, t_end: 2.5, wake: flat}
-  output: {wake_every: 0}
-sweep:
-  grid: {section.mu: [0.05, 0.04]}
-flutter: {speed: {min: 18.0, max: 30.0}, tolerance: 0.03}
-"""
 
 
 def test_flutter_study_from_the_cpp_tool(ws_cli, tmp_path):
@@ -194,11 +184,11 @@ def test_flutter_study_from_the_cpp_tool(ws_cli, tmp_path):
     its group on dimension `point`, the evaluations are the index's rows, the map is drawn."""
     import subprocess
 
-    from conftest import assert_png
+    from conftest import REPO, assert_png
 
-    (tmp_path / "flutter.yaml").write_text(FLAT_FLUTTER)
+    study = REPO / "tests" / "engine" / "data" / "flutter_flat.yaml"
     out = tmp_path / "out"
-    proc = subprocess.run([str(ws_cli), "run", str(tmp_path / "flutter.yaml"), "-o", str(out),
+    proc = subprocess.run([str(ws_cli), "run", str(study), "-o", str(out),
                            "-j", "2"], capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     fl = ws.load_flutter(out)

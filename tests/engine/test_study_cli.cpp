@@ -472,19 +472,12 @@ print("ok")
 
 TEST_CASE("a flutter study searches each point with ordinary cases and resumes without re-running",
           "[cli][study][flutter]") {
-    // Flat wake and a coarse step (625 steps per evaluation) keep the search to about a
-    // second. Its physics is validated in tests/validation/test_flutter_boundary.cpp; here the
-    // plumbing: rounds, files, index, resume, refusals.
+    // tests/engine/data/flutter_flat.yaml: flat wake and a coarse step keep the search to
+    // about a second. Its physics is validated in tests/validation/test_flutter_boundary.cpp;
+    // here the plumbing: rounds, files, index, resume, refusals.
     const fs::path dir = scratch("flutter");
-    const fs::path study = write_study(dir, "study: {name: flat_flutter}\n"
-                                            "base:\n"
-                                            "  motion: {type: aeroelastic, initial: {alpha_deg: "
-                                            "0.5}}\n"
-                                            "  solver: {dt: 4.0e-3, t_end: 2.5, wake: flat}\n"
-                                            "  output: {wake_every: 0}\n"
-                                            "sweep:\n  grid: {section.mu: [0.05, 0.04]}\n"
-                                            "flutter: {speed: {min: 18.0, max: 30.0}, "
-                                            "tolerance: 0.03}\n");
+    const fs::path study =
+        fs::path(WAKESWEEP_SOURCE_DIR) / "tests" / "engine" / "data" / "flutter_flat.yaml";
     const fs::path out = dir / "out";
     const std::string args = "run '" + study.string() + "' -o '" + out.string() + "' -j 2";
     const Result first = run_cli(args);

@@ -7,7 +7,7 @@
 # MODE sigterm:   SIGTERM to the ranks while the study runs (exit 3, index written), then a
 #                 resume under mpirun; every case final, finished ones not re-run, and the
 #                 results bit-identical to an uninterrupted -j 1 run.
-# MODE flutter:   a flutter study (tests/mpi/flutter.yaml beside STUDY) under `mpirun -np 3`:
+# MODE flutter:   a flutter study (tests/engine/data/flutter_flat.yaml) under `mpirun -np 3`:
 #                 the root broadcasts each round's samples, so every rank asks for the same
 #                 next round; cases and boundary (flutter.csv) must equal a -j 1 run's, and a
 #                 second mpirun must find every evaluation done.
@@ -69,7 +69,7 @@ sigterm)
     "$compare" "$work/j1" "$work/out" || fail "interrupted-and-resumed results differ from -j 1"
     ;;
 flutter)
-    fstudy="$(dirname "$study")/flutter.yaml"
+    fstudy="$(dirname "$study")/../engine/data/flutter_flat.yaml"
     "$wakesweep" run "$fstudy" -o "$work/j1" -j 1 > "$work/j1.log" 2>&1 || fail "-j 1 run (see $work/j1.log)"
     $mpi -np 3 "$wakesweep" run "$fstudy" -o "$work/np3" -j 1 > "$work/np3.log" 2>&1 \
         || fail "mpirun -np 3 (see $work/np3.log)"
