@@ -160,3 +160,15 @@ def test_legend_keys():
     # the wake model differs and is kept; output settings never label a line
     assert legend_keys([base, other]) == ["motion.initial.alpha_deg", "solver.wake"]
     assert legend_keys([base]) == []
+
+
+def test_varying_keys_leave_out_output_and_kernel_settings():
+    """Settings that do not change the physics never make a legend: output cadence, kernel
+    threads, kernel choice and the FMM tolerance."""
+    from wakesweep.plots import varying_keys
+
+    a = {"flow.u_inf": 10.0, "output.wake_every": 100, "solver.threads": 1,
+         "solver.kernel": "direct", "solver.fmm_tolerance": 1e-10}
+    b = {"flow.u_inf": 15.0, "output.wake_every": 50, "solver.threads": 2,
+         "solver.kernel": "fmm", "solver.fmm_tolerance": 1e-8}
+    assert varying_keys([a, b]) == ["flow.u_inf"]
