@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <numeric>
 #include <queue>
@@ -26,6 +27,7 @@ struct PlanArgs {
     int jobs = 0;
     std::string write_cases;
     bool quiet = false;
+    bool ignore_limits = false;
 };
 
 // Wall time of list scheduling, longest first, on `workers` workers (what `run` does).
@@ -62,78 +64,89 @@ wakesweep::cli::CommandRunner add_plan(CLI::App& app) {
     sub->add_option("--write-cases", args->write_cases,
                     "also write each case as DIR/<id>.yaml (a case file for `wakesweep case`)");
     sub->add_flag("-q,--quiet", args->quiet, "no case table, only the totals");
+    sub->add_flag("--ignore-limits", args->ignore_limits,
+                  "plan even cases over the study's limits (steps, memory per case, cases)");
     return [args]() -> int {
         using namespace wakesweep;
-        io::Study study;
-        try {
-            study = io::load_study(args->input);
-        } catch (const io::InputError& e) {
-            fmt::print(stderr, "{}\n", e.what());
-            return cli::k_exit_bad_input;
-        }
         const int jobs = args->jobs > 0
                              ? args->jobs
                              : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+        // The table is streamed: each case is printed as it is resolved, none is kept (the
+        // costs are, 8 bytes a case, for the makespan).
         std::vector<double> cost;
         std::int64_t steps = 0;
-        for (const io::StudyCase& c : study.cases) {
-            cost.push_back(study::expected_cost(c.spec));
-            steps += study::expected_steps(c.spec);
-        }
-        fmt::print("study {} ({}): {} cases\n", study.name, study.file, study.cases.size());
-        if (!study.description.empty()) fmt::print("  {}\n", study.description);
-        if (study.flutter) {
-            const study::FlutterSettings& f = *study.flutter;
-            fmt::print("flutter search: the cases below are boundary points; each is run at "
-                       "{} speeds of flow.u_inf in [{}, {}] m/s, then about 2 per round until "
-                       "the bracket is within {} of the speed (at most {} evaluations per point; "
-                       "an evaluation leaving alpha_e by {} deg counts as diverged)\n",
-                       f.scan, f.speed_min, f.speed_max, f.tolerance, f.max_evaluations,
-                       f.max_alpha_deg);
-        }
-        fmt::print("factors (the cases are their product; the last varies fastest):\n");
-        for (const std::string& f : study.factors) fmt::print("  {}\n", f);
-        if (!args->quiet) {
-            std::vector<std::size_t> width;
-            for (const std::string& k : study.swept_keys) {
-                std::size_t w = k.size();
-                for (const io::StudyCase& c : study.cases)
-                    w = std::max(w, c.swept[width.size()].size());
-                width.push_back(w);
+        std::vector<std::size_t> width;
+        bool header_done = false;
+        const auto print_header = [&](const io::Study& study) {
+            header_done = true;
+            fmt::print("study {} ({}): {} cases\n", study.name, study.file, study.case_count);
+            if (!study.description.empty()) fmt::print("  {}\n", study.description);
+            if (study.flutter) {
+                const study::FlutterSettings& f = *study.flutter;
+                fmt::print("flutter search: the cases below are boundary points; each is run at "
+                           "{} speeds of flow.u_inf in [{}, {}] m/s, then about 2 per round "
+                           "until the bracket is within {} of the speed (at most {} evaluations "
+                           "per point; an evaluation leaving alpha_e by {} deg counts as "
+                           "diverged)\n",
+                           f.scan, f.speed_min, f.speed_max, f.tolerance, f.max_evaluations,
+                           f.max_alpha_deg);
             }
+            fmt::print("factors (the cases are their product; the last varies fastest):\n");
+            for (const std::string& f : study.factors) fmt::print("  {}\n", f);
+            if (args->quiet) return;
+            // Streamed: a column is as wide as its key, at least 10 (longer values overflow).
             std::string header = fmt::format("{:>6}  {:<16}", "index", "id");
-            for (std::size_t k = 0; k < width.size(); ++k)
-                header += fmt::format("  {:<{}}", study.swept_keys[k], width[k]);
+            for (const std::string& k : study.swept_keys) {
+                width.push_back(std::max<std::size_t>(k.size(), 10));
+                header += fmt::format("  {:<{}}", k, width.back());
+            }
             header += fmt::format("  {:>8}  {:>10}", "steps", "cost [s]");
             fmt::print("{}\n", header);
-            for (std::size_t i = 0; i < study.cases.size(); ++i) {
-                const io::StudyCase& c = study.cases[i];
+        };
+        if (!args->write_cases.empty()) std::filesystem::create_directories(args->write_cases);
+        io::StudyLoadOptions load;
+        load.ignore_limits = args->ignore_limits;
+        load.on_case = [&](const io::Study& study, const io::StudyCase& c) {
+            if (!header_done) print_header(study);
+            cost.push_back(study::expected_cost(c.spec));
+            const std::int64_t n = study::expected_steps(c.spec);
+            steps = n > std::numeric_limits<std::int64_t>::max() - steps
+                        ? std::numeric_limits<std::int64_t>::max()
+                        : steps + n;
+            if (!args->quiet) {
                 std::string line = fmt::format("{:>6}  {:<16}", c.index, c.id);
                 for (std::size_t k = 0; k < width.size(); ++k)
                     line += fmt::format("  {:<{}}", c.swept[k], width[k]);
-                line += fmt::format("  {:>8}  {:>10.3g}", study::expected_steps(c.spec), cost[i]);
+                line += fmt::format("  {:>8}  {:>10.3g}", n, cost.back());
                 fmt::print("{}\n", line);
             }
-        }
-        const double total = std::accumulate(cost.begin(), cost.end(), 0.0);
-        const study::ThreadPlan plan = study::plan_threads(jobs, study.cases.size());
-        fmt::print("{} cases, {} time steps; expected cost {} on one core, about {} wall with "
-                   "-j {} ({} cases at a time, {} kernel thread{} each; estimate for the "
-                   "reference machine, see docs/study-file.md)\n",
-                   study.cases.size(), steps, seconds_text(total),
-                   seconds_text(makespan(cost, plan.pool) / plan.kernel_threads), jobs, plan.pool,
-                   plan.kernel_threads, plan.kernel_threads == 1 ? "" : "s");
-        if (!args->write_cases.empty()) {
-            std::filesystem::create_directories(args->write_cases);
-            for (const io::StudyCase& c : study.cases) {
+            if (!args->write_cases.empty()) {
                 const std::filesystem::path p =
                     std::filesystem::path(args->write_cases) / (c.id + ".yaml");
                 std::ofstream out(p);
                 out << io::to_yaml(c.spec);
                 if (!out) throw std::runtime_error("cannot write " + p.string());
             }
-            fmt::print("wrote {} case files to {}\n", study.cases.size(), args->write_cases);
+        };
+        io::Study study;
+        try {
+            study = io::load_study(args->input, load);
+        } catch (const io::InputError& e) {
+            std::fflush(stdout);
+            fmt::print(stderr, "{}\n", e.what());
+            return cli::k_exit_bad_input;
         }
+        if (!header_done) print_header(study);
+        const double total = std::accumulate(cost.begin(), cost.end(), 0.0);
+        const study::ThreadPlan plan = study::plan_threads(jobs, study.case_count);
+        fmt::print("{} cases, {} time steps; expected cost {} on one core, about {} wall with "
+                   "-j {} ({} cases at a time, {} kernel thread{} each; estimate for the "
+                   "reference machine, see docs/study-file.md)\n",
+                   study.case_count, steps, seconds_text(total),
+                   seconds_text(makespan(cost, plan.pool) / plan.kernel_threads), jobs, plan.pool,
+                   plan.kernel_threads, plan.kernel_threads == 1 ? "" : "s");
+        if (!args->write_cases.empty())
+            fmt::print("wrote {} case files to {}\n", study.case_count, args->write_cases);
         return cli::k_exit_ok;
     };
 }

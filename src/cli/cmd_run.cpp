@@ -1,6 +1,9 @@
 // `wakesweep run STUDY.yaml -o DIR`: runs a study (resumable) on threads, or on MPI ranks when
-// started by mpirun/srun, into DIR/study.yaml, DIR/cases/<id>.h5, DIR/study.h5, DIR/summary.csv.
+// started by mpirun/srun, into DIR/study.resolved.yaml, DIR/cases/<id>.h5, DIR/study.h5,
+// DIR/summary.csv.
 #include "wakesweep/cli/commands.hpp"
+#include "wakesweep/io/hdf5.hpp"
+#include "wakesweep/io/output_dir.hpp"
 #include "wakesweep/io/study_case.hpp"
 #include "wakesweep/io/study_config.hpp"
 #include "wakesweep/io/study_index.hpp"
@@ -42,6 +45,8 @@ struct RunArgs {
     std::string shard;
     bool no_fsync = false;
     double progress_every = 0.0;
+    bool verify = false;
+    bool ignore_limits = false;
 };
 
 std::string duration_text(double s) {
@@ -86,17 +91,27 @@ class ProgressPrinter {
     bool m_tty;
 };
 
-void write_atomically(const fs::path& path, const std::string& text) {
-    char host[256] = {};
-    if (::gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
-    const fs::path part = path.string() + "." + host + "." + std::to_string(::getpid()) + ".part";
-    {
-        std::ofstream out(part, std::ios::binary | std::ios::trunc);
-        out << text;
-        out.close();
-        if (!out) throw std::runtime_error("cannot write " + part.string());
+// The root's preparation of DIR (before any case runs): lock it, check that it holds no other
+// study (unless --force), write DIR/study.resolved.yaml. Returns "" or "CODE message".
+std::string prepare_output(const RunArgs& args, const io::Study& s, const study::Shard& shard,
+                           io::OutputLock& lock) {
+    const fs::path dir(args.output);
+    io::LockResult taken = io::lock_output_dir(dir.string(), shard.index, shard.count);
+    if (!taken.error.empty())
+        return fmt::format("{} {}", taken.busy ? cli::k_exit_busy : cli::k_exit_failed,
+                           taken.error);
+    lock = std::move(taken.lock);
+    if (!lock.warning().empty()) fmt::print(stderr, "wakesweep run: warning: {}\n", lock.warning());
+    try {
+        const std::optional<std::string> other = io::other_study_in(dir.string(), s.resolved_yaml);
+        if (other && !args.force) return fmt::format("{} {}", cli::k_exit_bad_input, *other);
+        fs::create_directories(dir / "cases");
+        if (other || !fs::exists(dir / "study.resolved.yaml"))
+            io::write_file_atomically((dir / "study.resolved.yaml").string(), s.resolved_yaml);
+    } catch (const std::exception& e) {
+        return fmt::format("{} {}: {}", cli::k_exit_failed, dir.string(), e.what());
     }
-    fs::rename(part, path);
+    return {};
 }
 
 // One sample per request, as text that every rank parses alike (hex floats are exact).
@@ -237,7 +252,9 @@ int run_command(const RunArgs& args) {
     try {
         io::Study s;
         try {
-            s = io::load_study(args.input);
+            io::StudyLoadOptions load;
+            load.ignore_limits = args.ignore_limits;
+            s = io::load_study(args.input, load);
         } catch (const io::InputError& e) {
             if (root) fmt::print(stderr, "{}\n", e.what());
             return cli::k_exit_bad_input; // every rank reads the same file and fails alike
@@ -250,23 +267,18 @@ int run_command(const RunArgs& args) {
             return cli::k_exit_bad_input;
         }
 
-        // The root prepares DIR; the others wait for it (the broadcast is the barrier).
+        // The root locks and prepares DIR; the others wait for it (the broadcast is the
+        // barrier) and share its lock, held until the root returns.
         const fs::path dir(args.output);
         const fs::path cases_dir = dir / "cases";
+        io::OutputLock lock;
         std::string setup_error;
-        if (root) {
-            try {
-                fs::create_directories(cases_dir);
-                write_atomically(dir / "study.yaml", s.resolved_yaml);
-            } catch (const std::exception& e) {
-                setup_error = e.what();
-                if (setup_error.empty()) setup_error = "cannot prepare the output directory";
-            }
-        }
+        if (root) setup_error = prepare_output(args, s, shard, lock);
         if (distributed) setup_error = farm->broadcast(setup_error);
         if (!setup_error.empty()) {
-            if (root) fmt::print(stderr, "wakesweep run: {}: {}\n", dir.string(), setup_error);
-            return cli::k_exit_failed;
+            const std::size_t space = setup_error.find(' ');
+            if (root) fmt::print(stderr, "wakesweep run: {}\n", setup_error.substr(space + 1));
+            return std::atoi(setup_error.c_str());
         }
 
         const int hardware = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
@@ -294,8 +306,19 @@ int run_command(const RunArgs& args) {
                 return (cases_dir / (list[i].id + ".h5")).string();
             };
             study::CaseStore store;
-            store.stored = [&](std::size_t i) {
-                return io::read_study_case(case_path(i), i, list[i].id);
+            store.stored = [&](std::size_t i) -> std::optional<study::CaseResult> {
+                std::optional<study::CaseResult> row =
+                    io::read_study_case(case_path(i), i, list[i].id);
+                if (row && args.verify && !args.force) {
+                    // --verify: every dataset read back (checksums); a corrupt file runs again
+                    const std::string error = io::hdf5::read_everything(case_path(i));
+                    if (!error.empty()) {
+                        fmt::print(stderr, "wakesweep run: --verify: case {} runs again: {}\n",
+                                   list[i].id, error);
+                        return std::nullopt;
+                    }
+                }
+                return row;
             };
             store.run = [&](std::size_t i, int kernel_threads, const std::atomic<bool>& stop) {
                 model::CaseSpec spec = list[i].spec;
@@ -339,8 +362,15 @@ int run_command(const RunArgs& args) {
         const double wall =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
+        bool index_failed = false;
         if (root) {
-            io::write_study_index(dir.string(), s, report.rows);
+            try {
+                io::write_study_index(dir.string(), s, report.rows);
+            } catch (const std::exception& e) {
+                // A full disk: the cases are told below all the same; a later run rewrites it.
+                fmt::print(stderr, "wakesweep run: cannot write the index: {}\n", e.what());
+                index_failed = true;
+            }
             std::size_t status_count[5] = {0, 0, 0, 0, 0}; // the four statuses and pending
             for (const auto& row : report.rows)
                 ++status_count[row ? static_cast<std::size_t>(row->status) : 4];
@@ -350,8 +380,9 @@ int run_command(const RunArgs& args) {
                        "(already done), {:.2f} s\n",
                        s.cases.size(), status_count[0], status_count[1], status_count[2],
                        status_count[3], status_count[4], c.done + c.interrupted, c.skipped, wall);
-            fmt::print("wakesweep run: index {} and {}\n", (dir / "study.h5").string(),
-                       (dir / "summary.csv").string());
+            if (!index_failed)
+                fmt::print("wakesweep run: index {} and {}\n", (dir / "study.h5").string(),
+                           (dir / "summary.csv").string());
             if (report.interrupted)
                 fmt::print("wakesweep run: stopped with {} case{} of this {} not done; run the "
                            "same command again to resume\n",
@@ -365,9 +396,10 @@ int run_command(const RunArgs& args) {
         }
         // Nobody leaves before the index is written: mpirun ends the whole job as soon as one
         // rank exits with a non-zero code (3 after a stop).
-        if (distributed) farm->broadcast(std::string());
+        if (distributed) index_failed = !farm->broadcast(index_failed ? "1" : "").empty();
         if (report.interrupted) return cli::k_exit_interrupted;
         if (report.failed > 0) return cli::k_exit_failed;
+        if (index_failed) return cli::k_exit_failed;
         return cli::k_exit_ok;
     } catch (const std::exception& e) {
         if (distributed) {
@@ -386,17 +418,29 @@ wakesweep::cli::CommandRunner add_run(CLI::App& app) {
     sub->add_option("STUDY", args->input, "study file (YAML)")
         ->required()
         ->check(CLI::ExistingFile);
-    sub->add_option("-o,--output", args->output, "output directory")->required();
+    sub->add_option("-o,--output", args->output, "output directory (not empty)")
+        ->required()
+        ->check([](const std::string& text) {
+            return text.empty() ? std::string("the output directory must not be empty")
+                                : std::string();
+        });
     sub->add_option("-j,--jobs", args->jobs,
                     "threads per process (default: the cores of the node / ranks on it)")
         ->check(CLI::PositiveNumber);
-    sub->add_flag("--force", args->force, "run every case again, even those already done");
+    sub->add_flag("--force", args->force,
+                  "run every case again, even those already done (and take over a directory "
+                  "holding another study)");
     sub->add_flag("--retry-failed", args->retry_failed, "run the failed cases again");
     sub->add_option("--shard", args->shard,
                     "run only slice i of N (1 <= i <= N), e.g. a job array's task");
     sub->add_flag("--no-fsync", args->no_fsync,
                   "do not fsync each case file before its rename (faster on slow disks; a "
                   "power loss may then lose finished cases, a kill never does)");
+    sub->add_flag("--verify", args->verify,
+                  "read every stored case file in full first (checksums) and run corrupt ones "
+                  "again (see `wakesweep verify`)");
+    sub->add_flag("--ignore-limits", args->ignore_limits,
+                  "run even cases over the study's limits (steps, memory per case, cases)");
     sub->add_option("--progress-every", args->progress_every,
                     "seconds between progress reports (default 0.5 on a terminal, 5 otherwise)");
     return [args]() -> int { return run_command(*args); };

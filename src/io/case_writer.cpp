@@ -2,6 +2,8 @@
 
 #include "wakesweep/io/hdf5.hpp"
 
+#include "errno_text.hpp"
+
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -192,11 +194,14 @@ void set_attribute(const hdf5::AttributeHolder& holder, const std::string& name,
 
 void fsync_file(const std::string& path) {
     const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) throw std::system_error(errno, std::generic_category(), "open for fsync: " + path);
+    if (fd < 0)
+        throw std::runtime_error("cannot open '" + path +
+                                 "' to fsync it: " + detail::errno_text(errno));
     const int result = ::fsync(fd);
     const int error = errno;
     ::close(fd);
-    if (result != 0) throw std::system_error(error, std::generic_category(), "fsync: " + path);
+    if (result != 0)
+        throw std::runtime_error("cannot fsync '" + path + "': " + detail::errno_text(error));
 }
 
 } // namespace
@@ -235,8 +240,20 @@ struct CaseWriter::Impl {
     }
 };
 
-CaseWriter::CaseWriter(std::string path, CaseWriterOptions options)
-    : m_path(std::move(path)), m_impl(std::make_unique<Impl>(m_path + ".part", options)) {}
+CaseWriter::CaseWriter(std::string path, CaseWriterOptions options) : m_path(std::move(path)) {
+    try {
+        m_impl = std::make_unique<Impl>(m_path + ".part", options);
+        m_impl->file.flush(); // the superblock and groups: a full disk shows here, not later
+    } catch (const std::exception& e) {
+        failed(e);
+    }
+}
+
+void CaseWriter::failed(const std::exception& e) {
+    m_error = e.what();
+    abort();
+    throw WriteError(m_error);
+}
 
 CaseWriter::~CaseWriter() {
     abort();
@@ -244,7 +261,8 @@ CaseWriter::~CaseWriter() {
 
 namespace {
 
-void require_open(const void* impl, const std::string& path) {
+void require_open(const void* impl, const std::string& path, const std::string& error) {
+    if (!error.empty()) throw WriteError(error);
     if (impl == nullptr)
         throw std::logic_error("case writer for '" + path + "' is finished or aborted");
 }
@@ -252,7 +270,7 @@ void require_open(const void* impl, const std::string& path) {
 } // namespace
 
 void CaseWriter::history(const model::HistorySample& sample) {
-    require_open(m_impl.get(), m_path);
+    require_open(m_impl.get(), m_path, m_error);
     Table& table = m_impl->history;
     const double values[k_history_doubles] = {sample.time,
                                               sample.Hx,
@@ -273,11 +291,15 @@ void CaseWriter::history(const model::HistorySample& sample) {
     for (std::size_t i = 0; i < k_history_doubles; ++i) table.column(i).reals.push_back(values[i]);
     table.column(k_history_doubles).integers.push_back(sample.n_vortices);
     ++m_history_rows;
-    m_impl->flush_if_full(table);
+    try {
+        m_impl->flush_if_full(table);
+    } catch (const std::exception& e) {
+        failed(e);
+    }
 }
 
 void CaseWriter::wake(const model::WakeSnapshot& snapshot) {
-    require_open(m_impl.get(), m_path);
+    require_open(m_impl.get(), m_path, m_error);
     const std::size_t n = snapshot.x.size();
     if (snapshot.z.size() != n || snapshot.gamma.size() != n)
         throw std::invalid_argument("wake snapshot at t = " + std::to_string(snapshot.time) +
@@ -292,12 +314,16 @@ void CaseWriter::wake(const model::WakeSnapshot& snapshot) {
         buffer.insert(buffer.end(), parts[i].begin(), parts[i].end());
     }
     ++m_snapshots;
-    m_impl->flush_if_full(per_snapshot);
-    m_impl->flush_if_full(per_vortex);
+    try {
+        m_impl->flush_if_full(per_snapshot);
+        m_impl->flush_if_full(per_vortex);
+    } catch (const std::exception& e) {
+        failed(e);
+    }
 }
 
 void CaseWriter::finish(const model::CaseOutcome& outcome, const CaseMetadata& metadata) {
-    require_open(m_impl.get(), m_path);
+    require_open(m_impl.get(), m_path, m_error);
     try {
         Impl& impl = *m_impl;
         impl.history.flush(true);
@@ -330,9 +356,11 @@ void CaseWriter::finish(const model::CaseOutcome& outcome, const CaseMetadata& m
         if (impl.options.durable) fsync_file(impl.part);
         std::filesystem::rename(impl.part, m_path);
         m_impl.reset();
-    } catch (...) {
-        abort();
+    } catch (const std::invalid_argument& e) {
+        abort(); // a text that is no valid attribute (hdf5::check_text): not a write error
         throw;
+    } catch (const std::exception& e) {
+        failed(e);
     }
 }
 

@@ -1,9 +1,15 @@
 #include "wakesweep/io/hdf5.hpp"
 
+#include "errno_text.hpp"
+#include "hdf5_driver.hpp"
+#include "utf8.hpp"
+
 #include <H5DSpublic.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <mutex>
 #include <stdexcept>
 #include <system_error>
 
@@ -20,21 +26,40 @@ void silence_errors() noexcept {
 
 namespace {
 
-// Innermost entry of the calling thread's HDF5 error stack ("H5F__super_read: truncated file").
-herr_t innermost_error(unsigned /*n*/, const H5E_error2_t* error, void* client) {
-    auto* text = static_cast<std::string*>(client);
-    *text = std::string(error->func_name ? error->func_name : "?") + ": " +
-            (error->desc ? error->desc : "");
+struct StackText {
+    std::string innermost; // "H5F__super_read: truncated file"
+    int error = 0;         // an "errno = N" found in any entry (a driver's I/O error)
+};
+
+// One line: HDF5's driver messages carry a ctime() text, which ends with a newline.
+std::string one_line(std::string text) {
+    for (char& c : text)
+        if (c == '\n' || c == '\r') c = ' ';
+    return text;
+}
+
+herr_t walk_error(unsigned /*n*/, const H5E_error2_t* error, void* client) {
+    auto* text = static_cast<StackText*>(client);
+    const std::string desc = error->desc ? error->desc : "";
+    text->innermost = std::string(error->func_name ? error->func_name : "?") + ": " + desc;
+    if (const std::size_t at = desc.find("errno = "); at != std::string::npos) {
+        text->error = std::atoi(desc.c_str() + at + 8);
+        // "file read failed: time = ..., filename = ..., errno = 5, ...": keep the first words
+        text->innermost = std::string(error->func_name ? error->func_name : "?") + ": " +
+                          desc.substr(0, desc.find(':'));
+    }
     return 0;
 }
 
 [[noreturn]] void fail(const char* call, const std::string& path) {
-    std::string detail;
-    H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, innermost_error, &detail);
+    StackText stack;
+    H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, walk_error, &stack);
     H5Eclear2(H5E_DEFAULT);
     std::string message = std::string("HDF5 ") + call + " failed on '" + path + "'";
-    if (!detail.empty()) message += " (" + detail + ")";
-    throw std::runtime_error(message);
+    if (!stack.innermost.empty()) message += " (" + stack.innermost;
+    if (stack.error != 0) message += ": " + io::detail::errno_text(stack.error);
+    if (!stack.innermost.empty()) message += ")";
+    throw std::runtime_error(one_line(message));
 }
 
 template <class R>
@@ -73,6 +98,7 @@ constexpr unsigned k_order = H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED;
 
 PropList dataset_creation(const std::string& path) {
     PropList dcpl = PropList::create(H5P_DATASET_CREATE);
+    // (Fletcher-32 goes with a chunk: the callers that chunk add it.)
     check(H5Pset_attr_creation_order(dcpl.id(), k_order), "H5Pset_attr_creation_order", path);
     // No modification times: the same case gives the same bytes.
     check(H5Pset_obj_track_times(dcpl.id(), false), "H5Pset_obj_track_times", path);
@@ -139,7 +165,9 @@ hsize_t DataSpace::size() const {
 
 void AttributeHolder::set_attribute(const std::string& name, const std::string& value) const {
     silence_errors();
+    check_text(name, "the name of an attribute of '" + m_path + "'");
     const std::string where = m_path + "@" + name;
+    check_text(value, "attribute '" + where + "'");
     if (has_attribute(name)) check(H5Adelete(id(), name.c_str()), "H5Adelete", where);
     // netCDF's NC_CHAR: scalar fixed-length string of the text's length, NUL-terminated pad.
     // HDF5 has no zero-size string type: an empty text is stored as one NUL (readers strip it).
@@ -175,12 +203,14 @@ void write_numeric_attribute(hid_t owner, const std::string& name, hid_t file_ty
 
 void AttributeHolder::set_attribute(const std::string& name, double value) const {
     silence_errors();
+    check_text(name, "the name of an attribute of '" + m_path + "'");
     write_numeric_attribute(id(), name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &value,
                             m_path + "@" + name, has_attribute(name));
 }
 
 void AttributeHolder::set_attribute(const std::string& name, std::int64_t value) const {
     silence_errors();
+    check_text(name, "the name of an attribute of '" + m_path + "'");
     write_numeric_attribute(id(), name, H5T_STD_I64LE, H5T_NATIVE_INT64, &value,
                             m_path + "@" + name, has_attribute(name));
 }
@@ -423,6 +453,7 @@ DataSet Location::create_chunked(const std::string& name, const ChunkedOptions& 
     if (options.chunk == 0) throw std::runtime_error("HDF5 chunk of 0 elements for " + where);
     PropList dcpl = dataset_creation(where);
     check(H5Pset_chunk(dcpl.id(), 1, &options.chunk), "H5Pset_chunk", where);
+    check(H5Pset_fletcher32(dcpl.id()), "H5Pset_fletcher32", where);
     const DataSpace space = DataSpace::simple(
         options.initial_size, options.extendible ? H5S_UNLIMITED : options.initial_size);
     return create_dataset(name, file_type<T>(), space, dcpl);
@@ -433,6 +464,11 @@ DataSet Location::create_fixed(const std::string& name, std::span<const T> value
     silence_errors();
     const std::string where = child_path(m_path, name);
     const PropList dcpl = dataset_creation(where);
+    if (!values.empty()) {
+        const hsize_t chunk = values.size();
+        check(H5Pset_chunk(dcpl.id(), 1, &chunk), "H5Pset_chunk", where);
+        check(H5Pset_fletcher32(dcpl.id()), "H5Pset_fletcher32", where);
+    }
     const DataSpace space = DataSpace::simple(values.size());
     DataSet dataset = create_dataset(name, file_type<T>(), space, dcpl);
     dataset.write(values);
@@ -460,13 +496,27 @@ File File::create(const std::string& filename) {
     PropList fcpl = PropList::create(H5P_FILE_CREATE);
     check(H5Pset_link_creation_order(fcpl.id(), k_order), "H5Pset_link_creation_order", filename);
     check(H5Pset_attr_creation_order(fcpl.id(), k_order), "H5Pset_attr_creation_order", filename);
-    PropList fapl = PropList::create(H5P_FILE_ACCESS);
+    auto state = std::make_shared<detail::WriteState>();
+    PropList fapl(detail::recording_fapl(state));
     // Objects no newer than HDF5 1.8 can read, as netCDF-C does.
     check(H5Pset_libver_bounds(fapl.id(), H5F_LIBVER_EARLIEST, H5F_LIBVER_V18),
           "H5Pset_libver_bounds", filename);
-    return File(check(H5Fcreate(filename.c_str(), H5F_ACC_TRUNC, fcpl.id(), fapl.id()), "H5Fcreate",
-                      filename),
-                filename);
+    File file(check(H5Fcreate(filename.c_str(), H5F_ACC_TRUNC, fcpl.id(), fapl.id()), "H5Fcreate",
+                    filename),
+              filename);
+    file.m_state = std::move(state);
+    return file;
+}
+
+std::string File::write_error() const {
+    if (!m_state) return {};
+    const std::lock_guard<std::mutex> lock(m_state->mutex);
+    return m_state->error;
+}
+
+void File::close() {
+    AttributeHolder::close();
+    if (const std::string error = write_error(); !error.empty()) throw std::runtime_error(error);
 }
 
 File File::open_read_only(const std::string& filename) {
@@ -487,6 +537,7 @@ bool File::is_hdf5(const std::string& filename) noexcept {
 void File::flush() const {
     silence_errors();
     check(H5Fflush(id(), H5F_SCOPE_LOCAL), "H5Fflush", m_filename);
+    if (const std::string error = write_error(); !error.empty()) throw std::runtime_error(error);
 }
 
 // --- netCDF dimensions without coordinate variable ------------------------------------------
@@ -509,6 +560,7 @@ DataSet create_netcdf_dimension(const Location& where, const std::string& name, 
     if (unlimited) {
         const hsize_t chunk = 1;
         check(H5Pset_chunk(dcpl.id(), 1, &chunk), "H5Pset_chunk", path);
+        check(H5Pset_fletcher32(dcpl.id()), "H5Pset_fletcher32", path);
     }
     const DataSpace space = DataSpace::simple(length, unlimited ? H5S_UNLIMITED : length);
     DataSet dimension = where.create_dataset(name, H5T_IEEE_F32BE, space, dcpl);
@@ -534,6 +586,108 @@ void set_netcdf_dimension_length(const DataSet& dimension, hsize_t length) {
     std::string buffer(size, '\0');
     buffer.replace(0, name.size(), name);
     check(H5Awrite(attribute.id(), type.id(), buffer.data()), "H5Awrite", where);
+}
+
+// --- reading back, text checks -------------------------------------------------------------
+
+namespace {
+
+struct Visit {
+    std::string filename;
+    std::string error;
+};
+
+// Reads one dataset in full in its own (native) type; for variable-length data the memory
+// HDF5 allocates is given back.
+void read_dataset(hid_t dataset, const std::string& where) {
+    Handle type(check(H5Dget_type(dataset), "H5Dget_type", where), H5Tclose);
+    Handle native(check(H5Tget_native_type(type.id(), H5T_DIR_ASCEND), "H5Tget_native_type", where),
+                  H5Tclose);
+    Handle space(check(H5Dget_space(dataset), "H5Dget_space", where), H5Sclose);
+    const hssize_t count =
+        check(H5Sget_simple_extent_npoints(space.id()), "H5Sget_simple_extent_npoints", where);
+    if (count <= 0) return;
+    const size_t size = H5Tget_size(native.id());
+    // A chunk at a time would bound the memory; the files here hold at most some 100 MB.
+    std::vector<unsigned char> buffer(static_cast<std::size_t>(count) * size);
+    check(H5Dread(dataset, native.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data()), "H5Dread",
+          where);
+    if (check(H5Tdetect_class(native.id(), H5T_VLEN), "H5Tdetect_class", where) > 0 ||
+        check(H5Tis_variable_str(native.id()), "H5Tis_variable_str", where) > 0)
+        check(H5Dvlen_reclaim(native.id(), space.id(), H5P_DEFAULT, buffer.data()),
+              "H5Dvlen_reclaim", where);
+}
+
+herr_t read_attribute(hid_t owner, const char* name, const H5A_info_t*, void* client) {
+    auto* visit = static_cast<Visit*>(client);
+    const std::string where = visit->filename + "@" + name;
+    Handle attribute(check(H5Aopen(owner, name, H5P_DEFAULT), "H5Aopen", where), H5Aclose);
+    Handle type(check(H5Aget_type(attribute.id()), "H5Aget_type", where), H5Tclose);
+    Handle native(check(H5Tget_native_type(type.id(), H5T_DIR_ASCEND), "H5Tget_native_type", where),
+                  H5Tclose);
+    Handle space(check(H5Aget_space(attribute.id()), "H5Aget_space", where), H5Sclose);
+    const hssize_t count =
+        check(H5Sget_simple_extent_npoints(space.id()), "H5Sget_simple_extent_npoints", where);
+    if (count <= 0) return 0;
+    std::vector<unsigned char> buffer(static_cast<std::size_t>(count) * H5Tget_size(native.id()));
+    check(H5Aread(attribute.id(), native.id(), buffer.data()), "H5Aread", where);
+    if (check(H5Tis_variable_str(native.id()), "H5Tis_variable_str", where) > 0 ||
+        check(H5Tdetect_class(native.id(), H5T_VLEN), "H5Tdetect_class", where) > 0)
+        H5Dvlen_reclaim(native.id(), space.id(), H5P_DEFAULT, buffer.data());
+    return 0;
+}
+
+herr_t visit_object(hid_t root, const char* name, const H5O_info_t* info, void* client) {
+    auto* visit = static_cast<Visit*>(client);
+    const std::string where = visit->filename + ":/" + (std::string(name) == "." ? "" : name);
+    try {
+        Handle object(check(H5Oopen(root, name, H5P_DEFAULT), "H5Oopen", where), H5Oclose);
+        if (info->type == H5O_TYPE_DATASET) read_dataset(object.id(), where);
+        hsize_t index = 0;
+        Visit attributes{where, {}};
+        check(H5Aiterate2(object.id(), H5_INDEX_NAME, H5_ITER_INC, &index, read_attribute,
+                          &attributes),
+              "H5Aiterate2", where);
+    } catch (const std::exception& e) {
+        visit->error = e.what();
+        return 1; // stop at the first error
+    }
+    return 0;
+}
+
+} // namespace
+
+std::string read_everything(const std::string& filename) noexcept {
+    try {
+        silence_errors();
+        if (!File::is_hdf5(filename)) return "'" + filename + "' is not an HDF5 file";
+        const File file = File::open_read_only(filename);
+        Visit visit{filename, {}};
+        const herr_t result = H5Ovisit(file.id(), H5_INDEX_NAME, H5_ITER_INC, visit_object, &visit);
+        if (!visit.error.empty()) {
+            H5Eclear2(H5E_DEFAULT);
+            return visit.error;
+        }
+        if (result < 0) fail("H5Ovisit", filename);
+        return {};
+    } catch (const std::exception& e) {
+        return e.what();
+    } catch (...) {
+        return "unknown error reading '" + filename + "'";
+    }
+}
+
+void check_text(const std::string& text, const std::string& what) {
+    const std::size_t at = io::detail::first_bad_utf8(text);
+    if (at == std::string::npos) return;
+    const auto byte = static_cast<unsigned char>(text[at]);
+    if (byte == 0)
+        throw std::invalid_argument(what + " holds a NUL character at byte " +
+                                    std::to_string(at + 1));
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "0x%02X", byte);
+    throw std::invalid_argument(what + " is not valid UTF-8 at byte " + std::to_string(at + 1) +
+                                " (" + hex + ")");
 }
 
 } // namespace wakesweep::io::hdf5

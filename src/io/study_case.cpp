@@ -59,6 +59,15 @@ study::CaseResult run_study_case(const model::CaseSpec& spec, const std::string&
     try {
         model::Simulation simulation(spec);
         outcome = simulation.run(tee, stop);
+    } catch (const WriteError& e) {
+        // The writer has removed its .part: no file, so a resume runs the case again.
+        result.wall_time =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        result.status = model::CaseStatus::failed;
+        result.message = std::string("cannot write the case file: ") + e.what();
+        result.metrics.assign(study::metric_info().size(),
+                              std::numeric_limits<double>::quiet_NaN());
+        return result;
     } catch (const std::exception& e) {
         outcome.status = model::CaseStatus::failed;
         outcome.message = std::string("simulation error: ") + e.what();

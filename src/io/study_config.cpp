@@ -5,6 +5,7 @@
 #include "wakesweep/io/case_writer.hpp"
 #include "wakesweep/io/config.hpp"
 #include "wakesweep/study/case_id.hpp"
+#include "wakesweep/study/cost.hpp"
 #include "wakesweep/study/doe.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -128,6 +129,10 @@ std::string string_value(const YAML::Node& node, const std::string& file, const 
     if (!node.IsScalar())
         fail(file, node.Mark(), fmt::format("{} must be a text, got {}", what, describe(node)),
              "a text");
+    if (const std::size_t at = node.Scalar().find('\0'); at != std::string::npos)
+        fail(file, node.Mark(),
+             fmt::format("{} holds a NUL character (at character {})", what, at + 1),
+             "a text without NUL");
     return node.Scalar();
 }
 
@@ -323,9 +328,15 @@ class SweepReader {
             if (spec.size() == 0)
                 fail(m_file, spec.Mark(), fmt::format("'{}' has no values", e.name), expected);
             std::size_t position_in_list = 0;
-            for (const auto& item : spec)
+            for (const auto& item : spec) {
+                if (!item.IsDefined() || item.IsNull())
+                    fail(m_file, item.Mark().is_null() ? spec.Mark() : item.Mark(),
+                         fmt::format("value {} of '{}' is empty (null, ~ or nothing)",
+                                     position_in_list, e.name),
+                         "a value for every element of the list");
                 out.push_back(add_value(item, e.key.Mark(), item.Mark(), "",
                                         extend(where, position_in_list++)));
+            }
             return out;
         }
         if (!spec.IsMap())
@@ -733,9 +744,78 @@ void prepare_flutter_point(model::CaseSpec& spec, const study::FlutterSettings& 
         std::min(spec.solver.divergence.max_alpha_deg, flutter.max_alpha_deg);
 }
 
+// The `limits:` block (StudyLimits).
+StudyLimits read_limits(const Entry& block, const std::string& file) {
+    const std::string expected = "{max_steps: N, max_case_memory_mb: MB, max_cases: N}";
+    StudyLimits limits;
+    if (block.value.IsNull()) return limits;
+    if (!block.value.IsMap())
+        fail(file, block.value.Mark(),
+             fmt::format("limits must be a map, got {}", describe(block.value)), expected);
+    for (const Entry& e :
+         entries(block.value, file, "limits", {"max_steps", "max_case_memory_mb", "max_cases"})) {
+        if (e.name == "max_steps")
+            limits.max_steps = integer_value(e.value, file, "limits.max_steps", 1);
+        if (e.name == "max_cases")
+            limits.max_cases =
+                static_cast<std::size_t>(integer_value(e.value, file, "limits.max_cases", 1));
+        if (e.name == "max_case_memory_mb") {
+            limits.max_case_memory_mb = real_value(e.value, file, "limits.max_case_memory_mb");
+            if (!(limits.max_case_memory_mb > 0.0))
+                fail(file, e.value.Mark(),
+                     fmt::format("limits.max_case_memory_mb must be > 0, got {}", e.value.Scalar()),
+                     "a positive size in MB");
+        }
+    }
+    return limits;
+}
+
+// Where a case's solver.t_end (or dt) comes from: the swept value that set it, else the base.
+YAML::Mark solver_mark(const YAML::Node& base, const std::vector<study::Setting>& settings,
+                       const std::vector<ValueRef>& values, const YAML::Mark& fallback) {
+    for (const char* key : {"solver.t_end", "solver.dt"})
+        for (const study::Setting& s : settings)
+            if (s.key == key) {
+                const ValueRef& ref = values[s.value];
+                return ref.path.empty() ? ref.origin : ref.node.Mark();
+            }
+    const YAML::Node& b = base;
+    if (b.IsMap() && b["solver"].IsMap()) {
+        for (const char* key : {"t_end", "dt"}) {
+            const YAML::Node n = b["solver"][key];
+            if (n.IsDefined() && !n.Mark().is_null()) return n.Mark();
+        }
+    }
+    return fallback;
+}
+
+void check_limits(const model::CaseSpec& spec, const StudyLimits& limits, const std::string& file,
+                  const YAML::Node& base, const std::vector<study::Setting>& settings,
+                  const std::vector<ValueRef>& values, const YAML::Mark& fallback, std::size_t k) {
+    const double steps = study::step_count(spec);
+    const double memory_mb = study::expected_memory(spec) / 1.0e6;
+    const std::string where = settings.empty() ? std::string()
+                                               : fmt::format(" (case #{} of the sweep: {})", k,
+                                                             settings_text(settings, values));
+    if (steps > static_cast<double>(limits.max_steps))
+        fail(file, solver_mark(base, settings, values, fallback),
+             fmt::format("solver.t_end / solver.dt = {:.4g} / {:.4g} = {:.4g} steps, over "
+                         "limits.max_steps = {}{}",
+                         spec.solver.t_end, spec.solver.dt, steps, limits.max_steps, where),
+             "fewer steps (a larger dt or a shorter t_end), a larger limits.max_steps, or "
+             "--ignore-limits");
+    if (memory_mb > limits.max_case_memory_mb)
+        fail(file, solver_mark(base, settings, values, fallback),
+             fmt::format("a case of {:.4g} steps needs about {:.0f} MB (vortex arrays, "
+                         "histories, wake snapshot), over limits.max_case_memory_mb = {}{}",
+                         steps, memory_mb, limits.max_case_memory_mb, where),
+             "fewer steps, a larger limits.max_case_memory_mb, or --ignore-limits");
+}
+
 } // namespace
 
-Study parse_study_text(const std::string& text, const std::string& filename) {
+Study parse_study_text(const std::string& text, const std::string& filename,
+                       const StudyLoadOptions& options) {
     std::vector<YAML::Node> documents;
     try {
         documents = YAML::LoadAll(text);
@@ -746,7 +826,7 @@ Study parse_study_text(const std::string& text, const std::string& filename) {
         fail(filename, documents[1].Mark(), "a second YAML document ('---') in the study file",
              "one study per file");
     const std::string top_expected =
-        "a map with the keys study (optional), base, sweep and/or flutter";
+        "a map with the keys study (optional), base, sweep and/or flutter, limits (optional)";
     if (documents.empty() || documents.front().IsNull())
         throw InputError(filename, 0, 0, "the study file is empty", top_expected);
     const YAML::Node root = documents.front();
@@ -755,7 +835,7 @@ Study parse_study_text(const std::string& text, const std::string& filename) {
              top_expected);
 
     const std::vector<Entry> top =
-        entries(root, filename, "the study file", {"study", "base", "sweep", "flutter"});
+        entries(root, filename, "the study file", {"study", "base", "sweep", "flutter", "limits"});
     Study study;
     study.file = filename;
     study.name = std::filesystem::path(filename).stem().string();
@@ -782,6 +862,7 @@ Study parse_study_text(const std::string& text, const std::string& filename) {
                 study.description = string_value(e.value, filename, "study.description");
         }
     }
+    if (const Entry* limits = find(top, "limits")) study.limits = read_limits(*limits, filename);
     const Entry* base_entry = find(top, "base");
     if (base_entry != nullptr && !base_entry->value.IsNull() && !base_entry->value.IsMap())
         fail(filename, base_entry->value.Mark(),
@@ -807,6 +888,13 @@ Study parse_study_text(const std::string& text, const std::string& filename) {
                  fmt::format("at most {} cases", study::k_max_cases));
         }
     }
+    study.case_count = count;
+    if (!options.ignore_limits && count > study.limits.max_cases)
+        fail(filename, sweep_entry != nullptr ? sweep_entry->key.Mark() : root.Mark(),
+             fmt::format("the sweep makes {} cases (the product of its factors), over "
+                         "limits.max_cases = {}",
+                         count, study.limits.max_cases),
+             "a smaller sweep, a larger limits.max_cases, or --ignore-limits");
     if (study.flutter) {
         if (const auto u = reader.swept_at().find("flow.u_inf"); u != reader.swept_at().end())
             fail(filename, u->second,
@@ -816,7 +904,7 @@ Study parse_study_text(const std::string& text, const std::string& filename) {
 
     study.swept_keys = reader.swept_keys();
     study.factors = reader.factor_lines();
-    study.cases.reserve(count);
+    if (!options.on_case) study.cases.reserve(count);
     std::unordered_map<std::string, std::size_t> by_id;
     for (std::size_t k = 0; k < count; ++k) {
         const std::vector<study::Setting> settings = sweep_entry != nullptr
@@ -827,8 +915,10 @@ Study parse_study_text(const std::string& text, const std::string& filename) {
         // The written values are taken from the same fresh tree: a node of another document
         // would make yaml-cpp merge that document's whole memory into this one, per case.
         const YAML::Node fresh_root = YAML::Load(text);
-        YAML::Node base = fresh_root["base"];
-        if (!base.IsDefined()) base = YAML::Node();
+        // No `base:` (optional: all defaults): a fresh map, not the invalid node operator[]
+        // gives for a missing key (assigning to that throws yaml-cpp's "invalid node").
+        const YAML::Node given = fresh_root["base"];
+        YAML::Node base = given.IsDefined() ? given : YAML::Node(YAML::NodeType::Map);
         for (const study::Setting& s : settings) {
             const ValueRef& ref = values[s.value];
             try {
@@ -872,12 +962,16 @@ Study parse_study_text(const std::string& text, const std::string& filename) {
                                       ? fmt::format(" (case #{} of the sweep: {})", k,
                                                     settings_text(settings, values))
                                       : std::string());
+        if (!options.ignore_limits)
+            check_limits(c.spec, study.limits, filename, base, settings, values,
+                         sweep_entry != nullptr ? sweep_entry->key.Mark() : root.Mark(), k);
         const Parameters parameters = canonical_parameters(c.spec);
         c.id = study::case_hash(parameters);
         if (const auto [first, inserted] = by_id.emplace(c.id, k); !inserted) {
-            const StudyCase& other = study.cases[first->second];
-            const bool same = study::canonical_text(canonical_parameters(other.spec)) ==
-                              study::canonical_text(parameters);
+            const bool same = options.on_case ? true
+                                              : study::canonical_text(canonical_parameters(
+                                                    study.cases[first->second].spec)) ==
+                                                    study::canonical_text(parameters);
             fail(filename, sweep_entry != nullptr ? sweep_entry->key.Mark() : root.Mark(),
                  same ? fmt::format("cases #{} and #{} of the sweep are the same case (id {}): "
                                     "#{} sets {}",
@@ -888,7 +982,10 @@ Study parse_study_text(const std::string& text, const std::string& filename) {
                  "every case of a study to differ in a key that defines it");
         }
         c.swept = swept_values(c.spec, study.swept_keys);
-        study.cases.push_back(std::move(c));
+        if (options.on_case)
+            options.on_case(study, c);
+        else
+            study.cases.push_back(std::move(c));
     }
 
     // The resolved study: the base in full when it is a valid case by itself.
@@ -940,8 +1037,8 @@ std::vector<std::string> flutter_evaluation_keys(const Study& study) {
     return keys;
 }
 
-Study load_study(const std::string& path) {
-    return parse_study_text(detail::read_input_file(path, "study"), path);
+Study load_study(const std::string& path, const StudyLoadOptions& options) {
+    return parse_study_text(detail::read_input_file(path, "study"), path, options);
 }
 
 } // namespace wakesweep::io

@@ -211,6 +211,7 @@ void write_strings(const hdf5::Location& file, const std::string& name,
     check(H5Pset_attr_creation_order(dcpl.id(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED),
           "H5Pset_attr_creation_order", where);
     check(H5Pset_obj_track_times(dcpl.id(), false), "H5Pset_obj_track_times", where);
+    // No Fletcher-32 here: HDF5 1.10 applies no filter to variable-length data.
     const hdf5::Handle dataset(check_id(H5Dcreate2(file.id(), name.c_str(), type.id(), space.id(),
                                                    H5P_DEFAULT, dcpl.id(), H5P_DEFAULT),
                                         "H5Dcreate2", where),

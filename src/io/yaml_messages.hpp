@@ -3,11 +3,14 @@
 // located InputError, a node's position, a short description of what a node is, and the
 // reading of an input file.
 
+#include "utf8.hpp"
+
 #include "wakesweep/io/input_error.hpp"
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -67,7 +70,21 @@ inline std::string read_input_file(const std::string& path, const char* kind) {
     if (in.bad())
         throw InputError(path, 0, 0, fmt::format("cannot read the {} file", kind),
                          fmt::format("a readable YAML {} file", kind));
-    return text.str();
+    std::string all = text.str();
+    // Latin-1 or binary bytes would reach attributes declared UTF-8: refused where they are.
+    if (const std::size_t at = first_bad_utf8(all); at != std::string::npos) {
+        const std::size_t line_start = all.rfind('\n', at == 0 ? 0 : at - 1);
+        const std::size_t begin = line_start == std::string::npos || at == 0 ? 0 : line_start + 1;
+        const int line = 1 + static_cast<int>(std::count(
+                                 all.begin(), all.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+        const int column = 1 + static_cast<int>(at - begin);
+        throw InputError(path, line, column,
+                         fmt::format("{} byte 0x{:02X} in the {} file",
+                                     all[at] == '\0' ? "a NUL" : "a non-UTF-8",
+                                     static_cast<unsigned char>(all[at]), kind),
+                         "a text file in UTF-8");
+    }
+    return all;
 }
 
 } // namespace wakesweep::io::detail

@@ -224,7 +224,7 @@ TEST_CASE("run writes the outputs, a second run resumes without re-running anyth
     const Result first = run_cli(args);
     INFO(first.output);
     REQUIRE(first.code == 0);
-    CHECK(fs::exists(out / "study.yaml"));
+    CHECK(fs::exists(out / "study.resolved.yaml"));
     CHECK(fs::exists(out / "study.h5"));
     CHECK(case_files(out).size() == 6);
     const auto s = statuses(out);

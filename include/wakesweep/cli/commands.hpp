@@ -14,6 +14,7 @@ enum ExitCode : int {
     k_exit_failed = 1,      // some case failed
     k_exit_bad_input = 2,   // the case or study file is invalid (nothing ran)
     k_exit_interrupted = 3, // stopped by SIGINT/SIGTERM; re-run the same command to resume
+    k_exit_busy = 4,        // `run`: another run holds the output directory's lock (nothing ran)
 };
 
 // Adds a subcommand to `app`; the returned function runs it after parsing.

@@ -10,12 +10,21 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <variant>
 #include <vector>
 
 namespace wakesweep::io {
+
+// The case file could not be written (a full disk, a quota, an I/O error): one line naming the
+// file and the errno. Thrown by CaseWriter from history(), wake(), finish() and its
+// constructor; the writer has then removed its .part.
+class WriteError : public std::runtime_error {
+  public:
+    using std::runtime_error::runtime_error;
+};
 
 // A root attribute value: a number (stored as a 64-bit float) or a text.
 using AttributeValue = std::variant<double, std::string>;
@@ -41,7 +50,8 @@ struct CaseWriterOptions {
 
 class CaseWriter final : public model::Observer {
   public:
-    // Creates (truncating) `<path>.part`. Throws std::runtime_error when it cannot.
+    // Creates (truncating) `<path>.part` and writes its skeleton at once, so that a full disk
+    // stops a case before it runs. Throws WriteError when it cannot.
     explicit CaseWriter(std::string path, CaseWriterOptions options = {});
     // Without a successful finish(): closes and removes the .part (never throws).
     ~CaseWriter() override;
@@ -49,7 +59,8 @@ class CaseWriter final : public model::Observer {
     CaseWriter& operator=(const CaseWriter&) = delete;
 
     // Buffered; HDF5 is written, and the file flushed (H5Fflush), once every history_chunk rows
-    // (or snapshot_chunk snapshots, vortex_chunk vortices).
+    // (or snapshot_chunk snapshots, vortex_chunk vortices). A failed write throws WriteError
+    // and aborts the writer (the .part is removed; later calls throw the same error).
     void history(const model::HistorySample& sample) override;
     // x, z and gamma must have one length (std::invalid_argument otherwise).
     void wake(const model::WakeSnapshot& snapshot) override;
@@ -71,6 +82,8 @@ class CaseWriter final : public model::Observer {
     std::int64_t m_history_rows = 0;
     std::int64_t m_snapshots = 0;
     std::unique_ptr<Impl> m_impl; // null once finished or aborted
+    std::string m_error;          // the write error that aborted the writer, if any
+    [[noreturn]] void failed(const std::exception& e);
 };
 
 // WAKESWEEP_VERSION of this library.

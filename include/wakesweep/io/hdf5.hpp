@@ -15,12 +15,17 @@
 
 #include <concepts>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <utility>
 #include <vector>
 
 namespace wakesweep::io::hdf5 {
+
+namespace detail {
+struct WriteState;
+}
 
 // Element types a dataset may hold.
 template <class T>
@@ -136,7 +141,8 @@ class DataSet : public AttributeHolder {
     DataSet(hid_t id, std::string path) noexcept;
 };
 
-// Datasets of 1-D chunked storage.
+// Datasets of 1-D chunked storage, every chunk with a Fletcher-32 checksum (H5Pset_fletcher32):
+// a read of a chunk whose bytes changed fails ("data error detected by Fletcher32 checksum").
 struct ChunkedOptions {
     hsize_t chunk = 4096;     // elements per chunk [-]
     bool extendible = true;   // unlimited maximum size (H5S_UNLIMITED)
@@ -156,7 +162,8 @@ class Location : public AttributeHolder {
     // 1-D chunked dataset of T (extendible by default), attribute creation order tracked.
     template <Element T>
     DataSet create_chunked(const std::string& name, const ChunkedOptions& options) const;
-    // 1-D contiguous dataset of T with the given values.
+    // 1-D dataset of T with the given values: one chunk with a Fletcher-32 checksum (contiguous
+    // when empty: a chunk cannot be larger than a fixed-size dataset).
     template <Element T>
     DataSet create_fixed(const std::string& name, std::span<const T> values) const;
     DataSet open_dataset(const std::string& name) const;
@@ -182,18 +189,33 @@ class Group : public Location {
 class File : public Location {
   public:
     File() = default;
-    // Creates (truncating) a file for writing, creation order tracked and indexed.
+    // Creates (truncating) a file for writing, creation order tracked and indexed. Its writes
+    // go through a driver that records the first write error (hdf5_driver.hpp) instead of
+    // failing HDF5: flush() and close() throw it, one line naming the file and the errno.
     static File create(const std::string& filename);
     static File open_read_only(const std::string& filename);
     // True when `filename` exists and carries the HDF5 signature (never throws).
     static bool is_hdf5(const std::string& filename) noexcept;
     void flush() const;
+    // Closes now; throws if HDF5 or the file system (a recorded write error) failed.
+    void close();
+    // The first write error of a created file ("cannot write ... (errno 28, ENOSPC)"), or "".
+    std::string write_error() const;
     const std::string& filename() const noexcept { return m_filename; }
 
   private:
     File(hid_t id, std::string filename) noexcept;
     std::string m_filename;
+    std::shared_ptr<detail::WriteState> m_state; // created files only
 };
+
+// Reads every dataset of the file in full and every attribute (so that every chunk's checksum
+// is checked); returns the first error, one line, or "" when the file reads back whole.
+std::string read_everything(const std::string& filename) noexcept;
+
+// Throws std::invalid_argument unless `text` is valid UTF-8 without NUL (the position of the
+// first bad byte is named). `what` says whose text it is.
+void check_text(const std::string& text, const std::string& what);
 
 // netCDF-4 marks a dimension that has no coordinate variable with a dimension-scale dataset of
 // that name whose NAME attribute is this prefix followed by the length printed as "%10d"

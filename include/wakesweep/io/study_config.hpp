@@ -41,11 +41,21 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace wakesweep::io {
+
+// Resource bounds checked for every case before anything runs (study key `limits:`, every
+// entry optional; `run`/`plan --ignore-limits` skips them): a typo such as `t_end: 1e6` stops
+// with its position instead of filling the node's memory.
+struct StudyLimits {
+    std::int64_t max_steps = 1'000'000; // limits.max_steps: t_end/dt of a case [-]
+    double max_case_memory_mb = 4096.0; // limits.max_case_memory_mb: study::expected_memory [MB]
+    std::size_t max_cases = 1'000'000;  // limits.max_cases: cases of the study (grid product) [-]
+};
 
 // One case of a study.
 struct StudyCase {
@@ -64,7 +74,9 @@ struct Study {
     std::vector<std::string> factors;    // one line per factor: "grid flow.u_inf: 26 values"
     std::vector<StudyCase> cases;        // in expansion order (flutter: the boundary points)
     std::optional<study::FlutterSettings> flutter; // the flutter: block, if any
-    // The resolved study (DIR/study.yaml): a study file again, with the base case written
+    StudyLimits limits;                            // the limits: block (or the defaults)
+    std::size_t case_count = 0;                    // cases of the study (also when streamed)
+    // The resolved study (DIR/study.resolved.yaml): a study file again, with the base case written
     // out in full (every default filled in) and the sweep as given; it gives the same cases.
     std::string resolved_yaml;
 };
@@ -76,10 +88,19 @@ StudyCase flutter_evaluation(const Study& study, std::size_t point, double speed
 // The columns of a flutter study's evaluations: the swept keys, then flow.u_inf.
 std::vector<std::string> flutter_evaluation_keys(const Study& study);
 
+struct StudyLoadOptions {
+    bool ignore_limits = false; // skip the StudyLimits checks (not the hard ones: k_max_cases)
+    // When set, each case is handed to it as it is resolved and `cases` stays empty: a plan of a
+    // big study in bounded memory.
+    // Its first argument is the study read so far (everything but `cases`).
+    std::function<void(const struct Study&, const StudyCase&)> on_case;
+};
+
 // Reads, parses and validates a study file; throws InputError (also when it cannot be read).
-Study load_study(const std::string& path);
+Study load_study(const std::string& path, const StudyLoadOptions& options = {});
 
 // The same from YAML text; `filename` is used in messages and for the default name.
-Study parse_study_text(const std::string& text, const std::string& filename);
+Study parse_study_text(const std::string& text, const std::string& filename,
+                       const StudyLoadOptions& options = {});
 
 } // namespace wakesweep::io

@@ -21,4 +21,15 @@ std::int64_t expected_steps(const model::CaseSpec& spec);
 // Expected wall time of the case on one core [s].
 double expected_cost(const model::CaseSpec& spec);
 
+// t_end / dt as a double: the step count without the int64 overflow of absurd inputs.
+double step_count(const model::CaseSpec& spec);
+
+// Memory one running case needs, an upper estimate [bytes]: the time loop's vortex arrays
+// sized once for every step (model/simulation.cpp: 9 doubles per vortex; the wake evaluator
+// 20 more, model/aerodynamics.cpp), the FMM tree when it is used (about 20 doubles per vortex),
+// the largest wake snapshot buffered by the case writer (3 doubles per vortex), the recorded
+// histories of the metrics (4 doubles per stored row) and a fixed part for HDF5's caches and
+// the writer's chunks (16 MB).
+double expected_memory(const model::CaseSpec& spec);
+
 } // namespace wakesweep::study
