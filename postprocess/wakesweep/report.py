@@ -143,23 +143,40 @@ def write_report(directory, out_dir=None, log=print) -> list:
         log(f"wrote {path}")
 
     files = case_files(directory, df)
+    skipped = _missing_cases(Path(directory), df)  # (case, why) for every case left out
     cases = {}
     for path in files:
         try:
             cases[path] = case_params(path)
-        except (OSError, ValueError):
-            continue
+        except (OSError, ValueError) as err:
+            skipped.append((Path(path).stem, f"unreadable case file ({err})"))
 
-    def usable(path):
+    def why_not(path):
+        """None when the case can be drawn, else why not."""
         try:
             with h5py.File(path, "r") as f:
                 status = f.attrs.get("status", b"")
                 status = status.decode() if isinstance(status, bytes) else str(status)
-                return status.rstrip("\x00") in ("completed", "diverged") and len(f["time"]) > 1
-        except (OSError, KeyError):
-            return False
+                status = status.rstrip("\x00")
+                if status not in ("completed", "diverged"):
+                    message = f.attrs.get("message", b"")
+                    message = message.decode() if isinstance(message, bytes) else str(message)
+                    return f"status {status or '(none)'}" + (f": {message}" if message else "")
+                if len(f["time"]) <= 1:
+                    return "fewer than two time samples"
+                return None
+        except (OSError, KeyError) as err:
+            return f"truncated or not a case file ({err})"
 
-    good = [p for p in cases if usable(p)]
+    good = []
+    for p in cases:
+        reason = why_not(p)
+        if reason is None:
+            good.append(p)
+        else:
+            skipped.append((Path(p).stem, reason))
+    for case, reason in skipped:
+        log(f"skipped case {case}: {reason}")
 
     # Fig. 3: the Wagner problem.
     sudden = [p for p in good if is_sudden_start(cases[p])]
@@ -204,6 +221,26 @@ def write_report(directory, out_dir=None, log=print) -> list:
             save(plots.plot_scatter, f"scatter_{_slug(param)}.png", df, param, metrics)
     _write_index(out_dir, written)
     return written
+
+
+def _missing_cases(directory: Path, df):
+    """(id, why) for the index rows without a case file: pending, or failed before writing."""
+    if df is None or "id" not in df.columns:
+        return []
+    out = []
+    status = df["status"].astype(str) if "status" in df.columns else None
+    message = df["message"].astype(str) if "message" in df.columns else None
+    for i, cid in enumerate(df["id"].astype(str)):
+        if (directory / "cases" / f"{cid}.h5").exists():
+            continue
+        why = "no case file"
+        if status is not None:
+            why += f" (status {status.iloc[i]}"
+            if message is not None and message.iloc[i] not in ("", "nan"):
+                why += f": {message.iloc[i]}"
+            why += ")"
+        out.append((cid, why))
+    return out
 
 
 def _pick_metrics(metrics):

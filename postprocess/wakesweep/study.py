@@ -1,6 +1,6 @@
 """Reading a study directory written by ``wakesweep run STUDY.yaml -o DIR``.
 
-Layout (issue 4/5 and docs/study-file.md): ``DIR/study.yaml`` (the resolved study),
+Layout (issue 4/5 and docs/study-file.md): ``DIR/study.resolved.yaml`` (the resolved study),
 ``DIR/cases/<id>.h5`` (one case file each, docs/case-file.md), the index ``DIR/study.h5`` (one
 row per case on dimension ``case``; optional group ``flutter`` with one row per boundary point
 on dimension ``point``) and the same index as ``DIR/summary.csv``.
