@@ -121,11 +121,19 @@ LockResult lock_output_dir(const std::string& dir, std::size_t shard_index,
     switch (take(fd, sharded ? LOCK_SH : LOCK_EX, error)) {
     case Taken::yes:
         break;
-    case Taken::busy:
+    case Taken::busy: {
+        // Held shared (by shards) or exclusively (by an unsharded run, which signed the file)?
+        const bool by_shards = !sharded && take(fd, LOCK_SH, error) == Taken::yes;
         ::close(fd);
         result.busy = true;
-        result.error = busy_message(main_file, sharded ? " (not a shard)" : "");
+        result.error =
+            by_shards ? fmt::format("{} is in use by `wakesweep run --shard` runs ({} is locked "
+                                    "shared); wait for them to end or write into another "
+                                    "directory",
+                                    dir, main_file.string())
+                      : busy_message(main_file, sharded ? " (not a shard)" : "");
         return result;
+    }
     case Taken::unsupported:
         ::close(fd);
         result.lock = OutputLock(-1, -1,
@@ -174,13 +182,28 @@ LockResult lock_output_dir(const std::string& dir, std::size_t shard_index,
 
 namespace {
 
-// The text without its comment lines (the header names the input file and the version).
-std::string without_comments(const std::string& text) {
+// The text without its comment lines (the header names the input file and the version) and,
+// when `with_base` is false, without the base block (top-level key `base:` to the next
+// top-level key): another version may write the base with other keys (new defaults).
+std::string identity(const std::string& text, bool with_base) {
     std::istringstream in(text);
     std::string out;
-    for (std::string line; std::getline(in, line);)
-        if (!line.starts_with("#")) out += line + "\n";
+    bool in_base = false;
+    for (std::string line; std::getline(in, line);) {
+        if (line.starts_with("#")) continue;
+        if (!line.empty() && line.front() != ' ') in_base = line.starts_with("base:");
+        if (!in_base || with_base) out += line + "\n";
+    }
     return out;
+}
+
+// "0.4.0" of "# Resolved study, written by wakesweep 0.4.0 from s.yaml: ...", or "".
+std::string writer_version(const std::string& text) {
+    const std::string tag = "written by wakesweep ";
+    const std::size_t at = text.find(tag);
+    if (at == std::string::npos) return {};
+    const std::size_t begin = at + tag.size();
+    return text.substr(begin, text.find(' ', begin) - begin);
 }
 
 } // namespace
@@ -196,7 +219,9 @@ std::optional<std::string> other_study_in(const std::string& dir,
     if (!in && !in.eof())
         return fmt::format("cannot read {} to check which study the directory holds",
                            file.string());
-    if (without_comments(text.str()) == without_comments(resolved_yaml)) return std::nullopt;
+    const bool same_version = writer_version(text.str()) == writer_version(resolved_yaml);
+    if (identity(text.str(), same_version) == identity(resolved_yaml, same_version))
+        return std::nullopt;
     return fmt::format("{} holds another study ({} differs from this study's resolved form); "
                        "use another directory, or --force to replace it and run every case",
                        dir, file.string());

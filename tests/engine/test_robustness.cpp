@@ -8,6 +8,7 @@
 
 #include "wakesweep/io/case_writer.hpp"
 #include "wakesweep/io/hdf5.hpp"
+#include "wakesweep/io/output_dir.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -183,7 +184,9 @@ TEST_CASE("a run on a directory locked by another run exits 4 at once and writes
     ::flock(fd, LOCK_UN);
     // Held shared (as by a running shard): another shard runs, an unsharded run does not.
     REQUIRE(::flock(fd, LOCK_SH | LOCK_NB) == 0);
-    CHECK(run({"run", study.string(), "-o", out.string(), "-j", "1"}).code == 4);
+    const Result beside = run({"run", study.string(), "-o", out.string(), "-j", "1"});
+    CHECK(beside.code == 4);
+    CHECK(contains(beside.output, "is in use by `wakesweep run --shard` runs"));
     const Result shard = run({"run", study.string(), "-o", out.string(), "--shard", "2/2"});
     INFO(shard.output);
     CHECK(shard.code == 0);
@@ -352,6 +355,25 @@ TEST_CASE("the input study is never overwritten; -o \"\" and another study's dir
     const Result forced = run({"run", other.string(), "-o", dir.string(), "-j", "1", "--force"});
     CHECK(forced.code == 0);
     CHECK(slurp(dir / "study.resolved.yaml") != resolved);
+}
+
+TEST_CASE("another study is told from the same study written by another path or version",
+          "[robustness][inputs]") {
+    const fs::path dir = scratch("identity");
+    const auto resolved = [](const char* version, const char* file, const char* dt,
+                             const char* speeds) {
+        return std::string("# Resolved study, written by wakesweep ") + version + " from " + file +
+               ": 2 cases.\nstudy:\n  name: s\n  seed: 0\nbase:\n  solver:\n    dt: " + dt +
+               "\nsweep:\n  grid:\n    flow.u_inf: " + speeds + "\n";
+    };
+    CHECK_FALSE(io::other_study_in(dir.string(), resolved("1.0", "a.yaml", "0.01", "[1, 2]")));
+    write(dir / "study.resolved.yaml", resolved("1.0", "a.yaml", "0.01", "[1, 2]"));
+    CHECK_FALSE(io::other_study_in(dir.string(), resolved("1.0", "../x/a.yaml", "0.01", "[1, 2]")));
+    CHECK(io::other_study_in(dir.string(), resolved("1.0", "a.yaml", "0.02", "[1, 2]")));
+    CHECK(io::other_study_in(dir.string(), resolved("1.0", "a.yaml", "0.01", "[1, 3]")));
+    // another version: its base may list other keys; the sweep still decides
+    CHECK_FALSE(io::other_study_in(dir.string(), resolved("1.1", "a.yaml", "0.02", "[1, 2]")));
+    CHECK(io::other_study_in(dir.string(), resolved("1.1", "a.yaml", "0.01", "[1, 3]")));
 }
 
 // --- 4. located input errors ------------------------------------------------------------------

@@ -54,7 +54,9 @@ LockResult lock_output_dir(const std::string& dir, std::size_t shard_index,
 
 // The study of DIR (its study.resolved.yaml) compared with `resolved_yaml`: nullopt when DIR
 // has none or the same study, else a one-line reason. Comment lines are ignored (the header
-// names the input file, which may be given by another path).
+// names the input file, which may be given by another path); a file written by another
+// wakesweep version is compared without its base block (which lists every key of that
+// version's schema with its default): name, seed, description, sweep and flutter blocks.
 std::optional<std::string> other_study_in(const std::string& dir, const std::string& resolved_yaml);
 
 // Writes `text` to `path` through a unique .part and a rename; removes the .part and throws
