@@ -294,6 +294,28 @@ TEST_CASE("`wakesweep case` on a full file system exits 1 with one line, no cras
     CHECK(parts(dir).empty());
 }
 
+TEST_CASE("on a file system already full a long case fails before it runs, not at its first "
+          "chunk",
+          "[robustness][disk]") {
+    const fs::path dir = scratch("full_at_start");
+    // 4000 free-wake steps: about two minutes of simulation before the first history chunk
+    // (4096 rows) would be written; the skeleton written at creation fails at once instead.
+    const fs::path input = write(dir / "c.yaml", "section: {sigma: 0.1, mu: 0.05, f_x_hz: 12.5, "
+                                                 "f_z_hz: 2.5, f_alpha_hz: 5.0}\n"
+                                                 "motion: {type: aeroelastic, initial: "
+                                                 "{alpha_deg: 1.0}}\nsolver: {dt: 5.0e-3, t_end: "
+                                                 "20.0}\n");
+    const auto t0 = std::chrono::steady_clock::now();
+    const Result r = run({"case", input.string(), "-o", (dir / "c.h5").string()}, {}, 1000);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    INFO(r.output);
+    CHECK(r.code == 1);
+    CHECK(contains(r.output, "(errno 27, EFBIG)"));
+    CHECK(seconds < 10.0);
+    CHECK(parts(dir).empty());
+}
+
 TEST_CASE("a full tmpfs (ENOSPC): cases fail with the errno, the resume after space is freed "
           "equals a clean run",
           "[robustness][disk][tmpfs]") {
