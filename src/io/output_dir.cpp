@@ -92,8 +92,8 @@ LockResult lock_output_dir(const std::string& dir, std::size_t shard_index,
     std::error_code ec;
     fs::create_directories(dir, ec);
     if (ec) {
-        result.error =
-            fmt::format("cannot create the output directory {}: {}", dir, ec.message(), ec.value());
+        result.error = fmt::format("cannot create the output directory {}: {}", dir,
+                                   detail::errno_text(ec.value()));
         return result;
     }
     const bool sharded = shard_count > 1;

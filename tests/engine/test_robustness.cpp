@@ -363,6 +363,11 @@ TEST_CASE("the input study is never overwritten; -o \"\" and another study's dir
     CHECK(fs::exists(dir / "study.resolved.yaml"));
     CHECK(run({"run", "study.yaml", "-o", ".", "-j", "1"}, dir).code == 0); // resume
 
+    const Result not_dir = run({"run", study.string(), "-o", study.string()});
+    CHECK(not_dir.code == 1);
+    CHECK(contains(not_dir.output, "(errno 20, ENOTDIR)"));
+    CHECK(slurp(study) == text);
+
     const Result empty = run({"run", study.string(), "-o", ""});
     CHECK(empty.code == 2);
     CHECK(contains(empty.output, "must not be empty"));
