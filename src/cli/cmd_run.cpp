@@ -388,10 +388,21 @@ int run_command(const RunArgs& args) {
                            "same command again to resume\n",
                            report.unfinished, report.unfinished == 1 ? "" : "s",
                            shard.count > 1 ? "shard" : "study");
-            else if (report.failed > 0)
+            else if (report.failed > 0) {
+                std::size_t unwritten = 0; // no file: any later run runs them again
+                for (const auto& row : report.rows)
+                    if (row && row->status == model::CaseStatus::failed &&
+                        row->message.starts_with("cannot write the case file"))
+                        ++unwritten;
                 fmt::print("wakesweep run: {} case{} failed (see the message column; "
-                           "--retry-failed runs them again)\n",
-                           report.failed, report.failed == 1 ? "" : "s");
+                           "--retry-failed runs them again){}\n",
+                           report.failed, report.failed == 1 ? "" : "s",
+                           unwritten == 0
+                               ? std::string()
+                               : fmt::format("; {} could not be written (a full disk?) and run "
+                                             "again on any later run",
+                                             unwritten));
+            }
             std::fflush(stdout);
         }
         // Nobody leaves before the index is written: mpirun ends the whole job as soon as one

@@ -258,6 +258,7 @@ TEST_CASE("a file-size limit (EFBIG) fails the cases it hits: exit 1, one-line m
     const Result full = run({"run", study.string(), "-o", out.string(), "-j", "2"}, {}, limit);
     INFO(full.output);
     CHECK(full.code == 1);
+    CHECK(contains(full.output, "2 could not be written (a full disk?)"));
     CHECK(parts(out).empty());
     CHECK(case_files(out).size() == 2); // the short cases
     const std::string csv = slurp(out / "summary.csv");
