@@ -79,6 +79,11 @@ void visit_schema(CaseSpec& c, V& v) {
     v.optional_real("section.equilibrium.Hx", s.equilibrium.Hx, k_any);
     v.optional_real("section.equilibrium.Hz", s.equilibrium.Hz, k_any);
     v.optional_real("section.equilibrium.alpha_deg", s.equilibrium.alpha_deg, k_any);
+    v.real("section.nonlinear.alpha.cubic", s.nonlinear.alpha.cubic, k_any);
+    v.real("section.nonlinear.alpha.quintic", s.nonlinear.alpha.quintic, k_any);
+    v.real("section.nonlinear.alpha.freeplay_deg", s.nonlinear.alpha.freeplay_deg, k_non_negative);
+    v.real("section.nonlinear.alpha.offset_deg", s.nonlinear.alpha.offset_deg, k_any);
+    v.real("section.nonlinear.z.cubic", s.nonlinear.z.cubic, k_any);
 
     model::FlowSpec& f = c.flow;
     v.real("flow.u_inf", f.u_inf, k_non_negative);
@@ -571,6 +576,14 @@ void check_consistency(const CaseSpec& c, const GivenMap& given, const std::stri
              fmt::format("solver.dt must be <= solver.t_end, got dt = {} > t_end = {}",
                          format_real(n.dt), format_real(n.t_end)),
              "a time step no longer than the run");
+    const model::PitchNonlinearSpec& pn = c.section.nonlinear.alpha;
+    if (pn.offset_deg != 0.0 && !(pn.freeplay_deg > 0.0))
+        fail(file, mark_of({"section.nonlinear.alpha.offset_deg"}),
+             fmt::format("section.nonlinear.alpha.offset_deg = {} needs a freeplay gap, got "
+                         "section.nonlinear.alpha.freeplay_deg = {}",
+                         format_real(pn.offset_deg), format_real(pn.freeplay_deg)),
+             "freeplay_deg > 0 with an offset (the offset is the centre of the gap; move "
+             "section.equilibrium.alpha_deg to shift the spring)");
     if (c.motion.type == model::MotionType::aeroelastic) {
         const model::SectionSpec& s = c.section;
         if (c.motion.free.z && !(s.f_z_hz > 0.0))
@@ -692,6 +705,11 @@ Parameters canonical_parameters(const model::CaseSpec& spec) {
     // -0.0 is the same case as 0.0 (to_yaml keeps the sign: a file reads back bit for bit).
     for (auto& kv : out)
         if (kv.second == "-0.0") kv.second = "0.0";
+    // A zero structural nonlinearity is the linear spring bit for bit (tests/engine/
+    // test_nonlinear_springs.cpp): such a case keeps the id it had before the keys existed.
+    std::erase_if(out, [](const auto& kv) {
+        return kv.first.rfind("section.nonlinear.", 0) == 0 && kv.second == "0.0";
+    });
     return out;
 }
 

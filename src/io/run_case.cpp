@@ -1,6 +1,7 @@
 #include "wakesweep/io/run_case.hpp"
 
 #include "wakesweep/io/config.hpp"
+#include "wakesweep/model/describing_function.hpp"
 #include "wakesweep/model/flutter.hpp"
 #include "wakesweep/model/simulation.hpp"
 
@@ -15,6 +16,7 @@ std::vector<std::pair<std::string, AttributeValue>> linear_attributes(const mode
     const model::TypicalSection ts = model::typical_section(spec);
     const model::FlutterPoint pk = model::flutter_pk(ts);
     const double scale = ts.b * ts.omega_alpha; // reduced speed -> m/s
+    const model::PredictedLco lco = model::predicted_lco(spec);
     return {
         {"linear.flutter_speed", r.flutter_speed},
         {"linear.flutter_frequency_hz", r.flutter_frequency_hz},
@@ -27,6 +29,8 @@ std::vector<std::pair<std::string, AttributeValue>> linear_attributes(const mode
         {"linear.plunge_frequency_hz", r.plunge_frequency_hz},
         {"linear.pitch_decay_rate", r.pitch_decay_rate},
         {"linear.pitch_frequency_hz", r.pitch_frequency_hz},
+        {"linear.lco_amplitude_deg", lco.amplitude_deg},
+        {"linear.lco_frequency_hz", lco.frequency_hz},
     };
 }
 

@@ -1,5 +1,7 @@
 #include "wakesweep/model/flutter.hpp"
 
+#include "wakesweep/model/describing_function.hpp"
+
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -24,9 +26,10 @@ bool section_is_valid(const TypicalSection& s) {
     const bool finite = std::isfinite(s.mu_c) && std::isfinite(s.r_alpha2) &&
                         std::isfinite(s.omega_ratio) && std::isfinite(s.a) &&
                         std::isfinite(s.x_alpha) && std::isfinite(s.zeta_h) &&
-                        std::isfinite(s.zeta_alpha);
-    return finite && s.mu_c > 0.0 && s.r_alpha2 > 0.0 && s.omega_ratio > 0.0 &&
-           (s.plunge_free || s.pitch_free);
+                        std::isfinite(s.zeta_alpha) && std::isfinite(s.pitch_stiffness) &&
+                        std::isfinite(s.plunge_stiffness);
+    return finite && s.mu_c > 0.0 && s.pitch_stiffness > 0.0 && s.plunge_stiffness > 0.0 &&
+           s.r_alpha2 > 0.0 && s.omega_ratio > 0.0 && (s.plunge_free || s.pitch_free);
 }
 
 // The aeroelastic determinant of flutter.hpp and the root finders of the two methods.
@@ -54,10 +57,11 @@ struct System {
         const cd dcq_xi = dc * q_xi + c * dq_xi;
         const cd dcq_alpha = dc * q_alpha + c * dq_alpha;
 
-        const cd a11 = m11 * lam * lam + 2.0 * s.zeta_h * w * lam + w * w + (2.0 / mu) * cq_xi;
+        const cd a11 = m11 * lam * lam + 2.0 * s.zeta_h * w * lam + w * w * s.plunge_stiffness +
+                       (2.0 / mu) * cq_xi;
         const cd d11 = 2.0 * m11 * lam + 2.0 * s.zeta_h * w + (2.0 / mu) * dcq_xi;
         const cd a22 = m22 * lam * lam + (0.5 - a) * v * lam / mu + 2.0 * s.zeta_alpha * r2 * lam +
-                       r2 - lift_moment * cq_alpha;
+                       r2 * s.pitch_stiffness - lift_moment * cq_alpha;
         const cd d22 = 2.0 * m22 * lam + (0.5 - a) * v / mu + 2.0 * s.zeta_alpha * r2 -
                        lift_moment * dcq_alpha;
         if (!s.pitch_free) {
@@ -141,8 +145,8 @@ std::vector<StructuralMode> structural_modes(const TypicalSection& s) {
     const double m22 = s.r_alpha2 + (0.125 + s.a * s.a) / mu;
     const double d11 = 2.0 * s.zeta_h * s.omega_ratio;
     const double d22 = 2.0 * s.zeta_alpha * s.r_alpha2;
-    const double e11 = s.omega_ratio * s.omega_ratio;
-    const double e22 = s.r_alpha2;
+    const double e11 = s.omega_ratio * s.omega_ratio * s.plunge_stiffness;
+    const double e22 = s.r_alpha2 * s.pitch_stiffness;
     auto one_dof = [](double m, double d, double e, ModeKind kind) {
         const double disc = d * d - 4.0 * m * e;
         if (disc >= 0.0) return StructuralMode{cd(k_nan, k_nan), kind, false};
@@ -368,7 +372,9 @@ double brent(F&& f, double a, double b, double fa, double fb, double xtol) {
 }
 
 double automatic_max_speed(const TypicalSection& s) {
-    return 4.0 * std::sqrt(s.mu_c * std::max(s.r_alpha2, s.omega_ratio * s.omega_ratio)) + 2.0;
+    return 4.0 * std::sqrt(s.mu_c * std::max(s.r_alpha2 * s.pitch_stiffness,
+                                             s.omega_ratio * s.omega_ratio * s.plunge_stiffness)) +
+           2.0;
 }
 
 FlutterPoint find_flutter(const TypicalSection& section, const FlutterOptions& options,
@@ -444,7 +450,7 @@ double divergence_speed(const TypicalSection& section) {
     if (!section_is_valid(section) || !section.pitch_free) return k_nan;
     const double lever = 1.0 + 2.0 * section.a;
     if (lever <= 0.0) return k_nan;
-    return std::sqrt(section.mu_c * section.r_alpha2 / lever);
+    return std::sqrt(section.mu_c * section.r_alpha2 * section.pitch_stiffness / lever);
 }
 
 TypicalSection typical_section(const CaseSpec& spec) {
@@ -466,8 +472,20 @@ TypicalSection typical_section(const CaseSpec& spec) {
 }
 
 std::vector<ModeEigenvalue> p_method_eigenvalues(const CaseSpec& spec, double u_inf) {
-    const TypicalSection s = typical_section(spec);
+    TypicalSection s = typical_section(spec);
     std::vector<ModeEigenvalue> out;
+    if (!is_linear(spec.section.nonlinear)) {
+        // Nonlinear springs: linearised about the static equilibrium at this speed (tangent
+        // stiffnesses); none within the divergence guard: no eigenvalues.
+        const StaticEquilibrium eq = static_equilibrium(spec, u_inf);
+        if (!eq.exists) {
+            for (const StructuralMode& m : structural_modes(s))
+                out.push_back({k_nan, k_nan, m.kind});
+            return out;
+        }
+        s.pitch_stiffness = eq.pitch_stiffness;
+        s.plunge_stiffness = eq.plunge_stiffness;
+    }
     for (const ModeRoot& root : p_method_roots(s, u_inf / (s.b * s.omega_alpha))) {
         const cd lambda = root.lambda * s.omega_alpha;
         out.push_back({-lambda.real(), lambda.imag() / (2.0 * std::numbers::pi), root.kind});

@@ -1,5 +1,7 @@
 #include "wakesweep/model/simulation.hpp"
 
+#include "wakesweep/model/describing_function.hpp"
+
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -190,9 +192,16 @@ StageResult Simulation::evaluate(double t, const SectionState& s, double* x, dou
             -(nx * bF + tx * bT), -(nz * aF * nx + tz * aT * nx),
             m_mass - (nz * aF * nz + tz * aT * nz), -(nz * bF + tz * bT), aM * nx, aM * nz,
             m_inertia + bM;
+        // Spring deflections; nonlinear springs (describing_function.hpp) only when asked, so
+        // that linear springs give exactly the linear expressions.
+        const NonlinearSpec& nl = m_spec.section.nonlinear;
+        const double dz =
+            is_linear(nl.z) ? s.Hz - m_Hz_e : plunge_restoring(nl.z, s.Hz - m_Hz_e, m_flow.chord);
+        const double da = is_linear(nl.alpha) ? s.alpha - m_alpha_e
+                                              : pitch_restoring(nl.alpha, s.alpha - m_alpha_e);
         b << nx * L0.Fn + tx * L0.Ft - m_mass * m_wx * m_wx * (s.Hx - m_Hx_e) - m_cx * s.Hx_dot,
-            nz * L0.Fn + tz * L0.Ft - m_mass * m_wz * m_wz * (s.Hz - m_Hz_e) - m_cz * s.Hz_dot,
-            -L0.M - m_inertia * m_wa * m_wa * (s.alpha - m_alpha_e) - m_ca * s.alpha_dot;
+            nz * L0.Fn + tz * L0.Ft - m_mass * m_wz * m_wz * dz - m_cz * s.Hz_dot,
+            -L0.M - m_inertia * m_wa * m_wa * da - m_ca * s.alpha_dot;
         const auto& fr = m_spec.motion.free;
         const bool is_free[3] = {fr.x, fr.z, fr.alpha};
         int idx[3], nfree = 0;

@@ -62,7 +62,8 @@ Parameters flatten(const model::CaseSpec& spec);
 
 // flatten() without the output.* keys: the parameters that define the physics and numerics
 // of a case (what the study hashes into a case id; output cadence does not change a case);
-// -0.0 is written as 0.0 there, the same case.
+// -0.0 is written as 0.0 there, the same case; section.nonlinear.* keys at 0 are left out (the
+// linear spring, bit for bit: ids of linear-spring cases are those from before the keys).
 Parameters canonical_parameters(const model::CaseSpec& spec);
 
 // Sets dotted_key (e.g. "section.chord") in a case YAML tree to value, creating intermediate

@@ -31,6 +31,28 @@ struct EquilibriumSpec {
     std::optional<double> alpha_deg; // [deg]
 };
 
+// Structural nonlinearities of the springs (docs/model.md, "Structural nonlinearities"). All
+// zero: the linear springs, bit for bit. Restoring moment k_alpha f(da), da = alpha - alpha_e:
+//   f(da) = L(da) + cubic da^3 + quintic da^5,
+//   L(da) = da without freeplay; with freeplay half-width d > 0 and e = da - offset,
+//   L = 0 for |e| <= d, e - d for e > d, e + d for e < -d (no stiffness inside the gap).
+// Plunge: k_z (dz + cubic dz^3 / l^2), dz = Hz - Hz_e.
+struct PitchNonlinearSpec {
+    double cubic = 0.0;        // beta: coefficient of da^3 in f [1/rad^2]
+    double quintic = 0.0;      // gamma: coefficient of da^5 in f [1/rad^4]
+    double freeplay_deg = 0.0; // freeplay half-width delta (0 = none) [deg]
+    double offset_deg = 0.0;   // centre of the freeplay gap relative to alpha_e [deg]
+};
+
+struct PlungeNonlinearSpec {
+    double cubic = 0.0; // coefficient of (dz / l)^2 dz in the plunge restoring force [-]
+};
+
+struct NonlinearSpec {
+    PitchNonlinearSpec alpha; // pitch spring
+    PlungeNonlinearSpec z;    // plunge spring
+};
+
 struct SectionSpec {
     double chord = 1.0;      // l [m]
     double sigma = 0.1;      // (pi/4) l^2 rho / m, added-mass ratio, Eq. 29 [-]
@@ -40,6 +62,7 @@ struct SectionSpec {
     double f_alpha_hz = 5.0; // uncoupled pitch frequency omega_alpha / 2 pi [Hz]
     DampingSpec damping;     // structural damping ratios
     EquilibriumSpec equilibrium;
+    NonlinearSpec nonlinear; // structural nonlinearities of the pitch and plunge springs
 };
 
 struct FlowSpec {

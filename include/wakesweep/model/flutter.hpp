@@ -62,6 +62,11 @@ struct TypicalSection {
     bool pitch_free = true;   // pitch moves (false: a plunge-only section) [-]
     double b = 0.5;           // semichord, for dimensional results only [m]
     double omega_alpha = 31.415926535897932; // uncoupled pitch frequency, dimensional only [rad/s]
+    // Equivalent (or tangent) spring stiffness over the linear one, for a section on nonlinear
+    // springs (describing_function.hpp): the pitch spring is k_alpha pitch_stiffness, the
+    // plunge spring k_h plunge_stiffness; damping is unchanged. 1 = the linear section. [-]
+    double pitch_stiffness = 1.0;
+    double plunge_stiffness = 1.0;
 };
 
 // The degree of freedom that dominates a mode at zero speed, by its share of the kinetic
@@ -119,7 +124,9 @@ struct ModeEigenvalue {
     ModeKind kind;       // zero-speed identity of the mode [-]
 };
 
-// Exact p method eigenvalues of the case's section at free-stream speed u_inf [m/s].
+// Exact p method eigenvalues of the case's section at free-stream speed u_inf [m/s]. With
+// nonlinear springs (section.nonlinear), linearised about the static equilibrium at u_inf
+// (describing_function.hpp: tangent stiffnesses); NaN if it has none within the guard.
 std::vector<ModeEigenvalue> p_method_eigenvalues(const CaseSpec& spec, double u_inf);
 
 struct LinearResults {
@@ -134,7 +141,10 @@ struct LinearResults {
 };
 
 // Linear reference values of one case (NaN where a quantity does not exist, e.g. the plunge
-// mode of a case with plunge locked). Takes about 1 ms.
+// mode of a case with plunge locked). Takes about 1 ms. Flutter and divergence are those of
+// the linear springs k_alpha, k_z (with nonlinear springs: the tangent at rest of a polynomial
+// spring, the spring outside the gap of a freeplay); the mode eigenvalues at flow.u_inf are
+// linearised about the static equilibrium there (p_method_eigenvalues).
 LinearResults linear_results(const CaseSpec& spec);
 
 } // namespace wakesweep::model
