@@ -1,9 +1,11 @@
 // `wakesweep linear CASE.yaml`: the linear reference of a case's section (Theodorsen
 // aerodynamics): flutter by the exact p method and by p-k, divergence, and the p-method
-// eigenvalues at the case's speed.
+// eigenvalues at the case's speed (about the static equilibrium when the springs are
+// nonlinear), and the describing function's limit cycles there.
 #include "wakesweep/cli/commands.hpp"
 #include "wakesweep/io/config.hpp"
 #include "wakesweep/io/run_case.hpp"
+#include "wakesweep/model/describing_function.hpp"
 #include "wakesweep/model/flutter.hpp"
 
 #include <fmt/core.h>
@@ -13,6 +15,29 @@
 #include <variant>
 
 namespace {
+
+// Nonlinear springs: the static equilibrium the eigenvalues above are linearised about, and
+// every limit cycle the describing function predicts at the case's speed.
+void print_nonlinear(const wakesweep::model::CaseSpec& spec) {
+    using namespace wakesweep;
+    constexpr double deg = 180.0 / 3.14159265358979323846;
+    const model::StaticEquilibrium eq = model::static_equilibrium(spec, spec.flow.u_inf);
+    if (eq.exists)
+        fmt::print("static equilibrium at u_inf (linear aerodynamics): alpha - alpha_e = {:.6g} "
+                   "deg, Hz - Hz_e = {:.6g} m, tangent stiffness pitch {:.6g}, plunge {:.6g}\n",
+                   eq.alpha * deg, eq.Hz, eq.pitch_stiffness, eq.plunge_stiffness);
+    else
+        fmt::print("static equilibrium at u_inf: none within the divergence guard\n");
+    const auto lcos = model::describing_function_lcos(spec, spec.flow.u_inf);
+    if (lcos.empty())
+        fmt::print("describing function: no limit cycle at u_inf (or not modelled: pitch locked, "
+                   "z.cubic != 0, freeplay offset != 0)\n");
+    for (const model::LimitCycle& lc : lcos)
+        fmt::print("describing function: LCO amplitude {:.6g} deg, frequency {:.6g} Hz, "
+                   "equivalent stiffness {:.6g}, {}\n",
+                   lc.amplitude * deg, lc.frequency_hz, lc.stiffness,
+                   lc.stable ? "stable" : "unstable");
+}
 
 wakesweep::cli::CommandRunner add_linear(CLI::App& app) {
     auto input = std::make_shared<std::string>();
@@ -45,6 +70,7 @@ wakesweep::cli::CommandRunner add_linear(CLI::App& app) {
             fmt::print("  {:6}  decay rate {:10.6g} 1/s  frequency {:10.6g} Hz\n",
                        m.kind == model::ModeKind::pitch ? "pitch" : "plunge", m.decay_rate,
                        m.frequency_hz);
+        if (!model::is_linear(spec.section.nonlinear)) print_nonlinear(spec);
         return cli::k_exit_ok;
     };
 }
