@@ -174,30 +174,73 @@ StaticEquilibrium static_equilibrium(const CaseSpec& spec, double u_inf) {
     return eq;
 }
 
-EquivalentFlutter equivalent_flutter(const CaseSpec& spec, double pitch_stiffness) {
+EquivalentFlutter equivalent_flutter(const CaseSpec& spec, double pitch_stiffness,
+                                     double plunge_stiffness) {
     CaseSpec c = spec;
     c.motion.type = MotionType::aeroelastic;
     TypicalSection ts = typical_section(c);
     ts.pitch_stiffness = pitch_stiffness;
+    ts.plunge_stiffness = plunge_stiffness;
     const FlutterPoint f = flutter_p(ts);
     return {f.speed * ts.b * ts.omega_alpha,
-            f.frequency * ts.omega_alpha / (2.0 * std::numbers::pi)};
+            f.frequency * ts.omega_alpha / (2.0 * std::numbers::pi), f.plunge_ratio};
 }
 
 std::vector<LimitCycle> describing_function_lcos(const CaseSpec& spec, double u_inf,
                                                  const LimitCycleOptions& options) {
     std::vector<LimitCycle> out;
     const PitchNonlinearSpec& p = spec.section.nonlinear.alpha;
-    if (is_linear(p) || !is_linear(spec.section.nonlinear.z) || p.offset_deg != 0.0) return out;
-    if (spec.motion.type == MotionType::aeroelastic && !spec.motion.free.alpha) return out;
+    const PlungeNonlinearSpec& pz = spec.section.nonlinear.z;
+    if (is_linear(spec.section.nonlinear) || p.offset_deg != 0.0) return out;
+    const bool aeroelastic = spec.motion.type == MotionType::aeroelastic;
+    if (aeroelastic && !spec.motion.free.alpha) return out;
+    if (aeroelastic && !is_linear(pz) && !spec.motion.free.z) return out;
     if (!(u_inf > 0.0)) return out;
     const double delta = p.freeplay_deg * k_deg;
     const double a_hi = spec.solver.divergence.max_alpha_deg * k_deg;
     const double a_lo = delta > 0.0 ? delta * (1.0 + 1e-6) : options.min_amplitude;
     if (!(a_hi > a_lo)) return out;
+    // The equivalent section at pitch amplitude a: N(a), and N_z at the plunge amplitude of its
+    // own flutter mode (fixed point; a linear plunge spring needs one pass).
+    const double b = 0.5 * spec.section.chord;
+    const auto equivalent = [&](double a, LimitCycle& lc) {
+        lc.amplitude = a;
+        lc.stiffness = pitch_describing_function(p, a);
+        lc.plunge_stiffness = 1.0;
+        if (!(lc.stiffness > 0.0)) return EquivalentFlutter{k_nan, k_nan, k_nan};
+        EquivalentFlutter ef = equivalent_flutter(spec, lc.stiffness, 1.0);
+        if (!is_linear(pz)) {
+            // h(nz) = N_z(A_z(nz)) - nz = 0 by the secant method from nz = 1 and its image.
+            const double l2 = spec.section.chord * spec.section.chord;
+            const auto image = [&](const EquivalentFlutter& e) {
+                const double az = e.plunge_ratio * b * a;
+                return 1.0 + 0.75 * pz.cubic * az * az / l2;
+            };
+            double x0 = 1.0, h0 = image(ef) - x0;
+            double x1 = x0 + h0;
+            bool converged = h0 == 0.0;
+            for (int it = 0; it < 40 && !converged; ++it) {
+                if (!(x1 > 0.0) || !std::isfinite(x1))
+                    return EquivalentFlutter{k_nan, k_nan, k_nan};
+                ef = equivalent_flutter(spec, lc.stiffness, x1);
+                if (!std::isfinite(ef.plunge_ratio)) return EquivalentFlutter{k_nan, k_nan, k_nan};
+                const double h1 = image(ef) - x1;
+                if (std::abs(h1) <= 1e-12 * x1) {
+                    converged = true;
+                    break;
+                }
+                const double x2 = h1 == h0 ? x1 + h1 : x1 - h1 * (x1 - x0) / (h1 - h0);
+                x0 = x1, h0 = h1, x1 = x2;
+            }
+            if (!converged) return EquivalentFlutter{k_nan, k_nan, k_nan};
+            lc.plunge_stiffness = x1;
+        }
+        lc.plunge_amplitude = ef.plunge_ratio * b * a;
+        return ef;
+    };
     const auto g = [&](double a) {
-        const double n = pitch_describing_function(p, a);
-        return n > 0.0 ? equivalent_flutter(spec, n).speed - u_inf : k_nan;
+        LimitCycle lc;
+        return equivalent(a, lc).speed - u_inf;
     };
     const int n = std::max(options.scan_points, 4);
     const double ratio = std::pow(a_hi / a_lo, 1.0 / (n - 1));
@@ -208,9 +251,7 @@ std::vector<LimitCycle> describing_function_lcos(const CaseSpec& spec, double u_
         if (std::isfinite(prev_g) && std::isfinite(ga) && ((prev_g < 0.0) != (ga < 0.0))) {
             const double root = bisect(g, prev_a, a, options.tolerance * a);
             LimitCycle lc;
-            lc.amplitude = root;
-            lc.stiffness = pitch_describing_function(p, root);
-            lc.frequency_hz = equivalent_flutter(spec, lc.stiffness).frequency_hz;
+            lc.frequency_hz = equivalent(root, lc).frequency_hz;
             lc.stable = ga > prev_g; // U_F(N(A)) - U rises through zero
             if (std::isfinite(lc.frequency_hz)) out.push_back(lc);
         }

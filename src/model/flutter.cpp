@@ -82,6 +82,19 @@ struct System {
         ddet = d11 * a22 + a11 * d22 - d12 * a21 - a12 * d21;
     }
 
+    // |xi / alpha| of the null vector of A at a root (first row: A11 xi + A12 alpha = 0).
+    double plunge_ratio(cd lam, double v) const {
+        if (!s.plunge_free || !s.pitch_free || !(v > 0.0)) return k_nan;
+        const cd c = method == Method::p ? lift_deficiency(lift, lam / v).value : pk_c(lam, v);
+        const double mu = s.mu_c;
+        const double w = s.omega_ratio;
+        const cd a11 = (1.0 + 1.0 / mu) * lam * lam + 2.0 * s.zeta_h * w * lam +
+                       w * w * s.plunge_stiffness + (2.0 / mu) * c * (v * lam);
+        const cd a12 = (s.x_alpha - s.a / mu) * lam * lam + v * lam / mu +
+                       (2.0 / mu) * c * (v * v + (0.5 - s.a) * v * lam);
+        return std::abs(a12 / a11);
+    }
+
     // Newton's method on det, with C(p = lambda/V) and its derivative (exact p method) or with
     // a frozen value c (inner loop of p-k). Steps are limited so that it stays near its start.
     bool newton(cd& lam, double v, bool frozen, cd c_frozen) const {
@@ -408,6 +421,7 @@ FlutterPoint find_flutter(const TypicalSection& section, const FlutterOptions& o
             t.advance(v_f);
             const double omega = t.lambda(i).imag();
             best = {v_f, omega, omega / v_f, t.kind(i)};
+            best.plunge_ratio = system.plunge_ratio(t.lambda(i), v_f);
         }
         if (std::isfinite(best.speed)) return best;
     }

@@ -234,3 +234,28 @@ TEST_CASE("linear results with nonlinear springs: flutter of the linear springs,
     // the equilibrium is dynamically stable (U_F of the tangent section above 26 m/s)
     CHECK(equivalent_flutter(c, eq.pitch_stiffness).speed > 26.0);
 }
+
+TEST_CASE("describing function with a cubic plunge spring: the cycle is a fixed point of N_z",
+          "[unit][nonlinear][lco]") {
+    // N_z = 1 + (3/4) c (A_z/l)^2 at the flutter mode's own plunge amplitude, and the
+    // equivalent section (N(A), N_z) flutters at U (1e-8).
+    CaseSpec c = seed_case();
+    c.section.nonlinear.alpha.cubic = 40.0;
+    c.section.nonlinear.z.cubic = 200.0;
+    const double u = 26.0;
+    const std::vector<LimitCycle> lcos = describing_function_lcos(c, u);
+    REQUIRE(lcos.size() == 1);
+    const LimitCycle& lc = lcos[0];
+    CHECK(lc.plunge_stiffness ==
+          Approx(1.0 + 0.75 * 200.0 * lc.plunge_amplitude * lc.plunge_amplitude).epsilon(1e-10));
+    const EquivalentFlutter ef = equivalent_flutter(c, lc.stiffness, lc.plunge_stiffness);
+    CHECK(ef.speed == Approx(u).epsilon(1e-8));
+    CHECK(lc.plunge_amplitude == Approx(ef.plunge_ratio * 0.5 * lc.amplitude).epsilon(1e-9));
+    // a hardening plunge spring raises the cycle's frequency and amplitude here
+    CaseSpec pitch_only = c;
+    pitch_only.section.nonlinear.z.cubic = 0.0;
+    const std::vector<LimitCycle> ref = describing_function_lcos(pitch_only, u);
+    REQUIRE(ref.size() == 1);
+    CHECK(lc.frequency_hz > ref[0].frequency_hz);
+    CHECK(ref[0].plunge_stiffness == 1.0);
+}

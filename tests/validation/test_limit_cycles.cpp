@@ -10,10 +10,16 @@
 //
 // Records are short (3-4 s, solver.kernel fmm, u dt / l about 0.05): each run starts on the
 // oracle's converged cycle (its state at a pitch maximum, the wake at rest), so it settles in
-// one or two seconds; from that cold start the oracle itself is within 0.25 % (cubic,
-// 1.04 U_F), 0.02 % (1.1 U_F) and 0.01 % (freeplay) of its converged amplitude over the same
-// window, which is part of the error budget. Long records are in configs/ and
-// docs/validation.md.
+// one or two seconds; from that cold start the oracle itself is within 0.02 % (cubic, 1.1 and
+// 1.2 U_F) and 0.01 % (freeplay) of its converged amplitude over the same window.
+// Time step: at dt = 2 ms (u dt / l = 0.05-0.06) the flat wake is within 0.1 % of the oracle;
+// at 1.5 and 1 ms it moves to -0.6 / -1.0 % (1.1 U_F: -0.75 / -1.3 %) in amplitude and
+// -0.3 / -0.4 % in frequency, i.e. the close agreement at 2 ms is partly a cancellation of the
+// step's error against the model's own offset from linear theory (extrapolated to dt = 0:
+// -1.3 to -1.7 % in amplitude, -0.3 to -0.5 % in frequency; docs/validation.md). Nearer
+// U_F the amplitude is more sensitive (A^2 ~ N(A) - 1): at 1.04 U_F the same offset is -2 %
+// or more at dt = 1 ms, which is why the speeds here are 1.1 and 1.2 U_F. Long records are in
+// configs/ and docs/validation.md.
 #include "support/lco_oracle.hpp"
 
 #include "wakesweep/model/describing_function.hpp"
@@ -123,8 +129,8 @@ TEST_CASE("LCO oracle: its Wagner fit matches Theodorsen's C, its flutter speed 
 TEST_CASE("cubic pitch spring past flutter, flat wake: LCO amplitude within 2 % and frequency "
           "within 0.5 % of the Wagner oracle; describing function beside",
           "[validation][lco][cubic]") {
-    // beta = 40 about alpha_e = 0: LCOs of 2.8 deg (1.04 U_F, below U_D = 1.0507 U_F) and
-    // 4.4 deg (1.1 U_F, past U_D, where the stable static equilibria +-2.81 deg coexist).
+    // beta = 40 about alpha_e = 0: LCOs of 4.4 deg (1.1 U_F) and 6.5 deg (1.2 U_F), both past
+    // U_D = 1.0507 U_F, where stable static equilibria coexist (+-2.81 deg at 1.1 U_F).
     const double beta = 40.0;
     const double u_f = 23.6385;
     lco_oracle::Section s;
@@ -132,7 +138,7 @@ TEST_CASE("cubic pitch spring past flutter, flat wake: LCO amplitude within 2 % 
     struct Point {
         double ratio, t_end;
     };
-    for (const Point p : {Point{1.04, 4.0}, Point{1.1, 3.0}}) {
+    for (const Point p : {Point{1.1, 3.0}, Point{1.2, 3.0}}) {
         const double u = p.ratio * u_f;
         const OracleCycle o = oracle_cycle(s, u, 3.0 * k_deg);
         CaseSpec c = seed_section(u, 2e-3, p.t_end, o.peak_state);
@@ -147,10 +153,10 @@ TEST_CASE("cubic pitch spring past flutter, flat wake: LCO amplitude within 2 % 
         CHECK(std::abs(fw.amplitude_deg / o.converged.amplitude_deg - 1.0) < 0.02);
         CHECK(std::abs(fw.frequency_hz / o.converged.frequency_hz - 1.0) < 0.005);
         CHECK(std::abs(fw.mean_deg) < 0.02 * fw.amplitude_deg); // the cycle about alpha_e = 0
-        // The describing function (one harmonic) is within 1 % in amplitude and 0.1 % in
-        // frequency of the oracle here (measured 0.3 % / 0.5 % and 0.001 %).
-        CHECK(std::abs(df_a / o.converged.amplitude_deg - 1.0) < 0.01);
-        CHECK(std::abs(df_f / o.converged.frequency_hz - 1.0) < 0.001);
+        // The describing function (one harmonic) is within 1.5 % in amplitude and 0.2 % in
+        // frequency of the oracle here (measured -0.53 % / -0.95 % and +0.02 % / +0.10 %).
+        CHECK(std::abs(df_a / o.converged.amplitude_deg - 1.0) < 0.015);
+        CHECK(std::abs(df_f / o.converged.frequency_hz - 1.0) < 0.002);
     }
 }
 
@@ -228,4 +234,38 @@ TEST_CASE("freeplay LCO below the flutter speed (0.7 U_F), flat wake: amplitude 
     }
     // delta x 2 -> amplitude x 2 within 1 % (issue 12)
     CHECK(amplitude[1] / amplitude[0] == Approx(2.0).epsilon(0.01));
+}
+
+TEST_CASE("describing function with a cubic plunge spring beside a cubic pitch spring, against "
+          "the oracle",
+          "[validation][lco][oracle]") {
+    // beta = 40, plunge cubic 200 (N_z = 1.25 at the cycle), 1.1 U_F: the describing function's
+    // pitch amplitude within 1 %, plunge amplitude within 1 %, frequency within 0.2 % of the
+    // oracle's converged cycle (measured -0.47 %, +0.37 %, +0.09 %).
+    const double u = 1.1 * 23.6385;
+    lco_oracle::Section s;
+    s.cubic = 40.0, s.z_cubic = 200.0;
+    const lco_oracle::Oracle o(s, u);
+    const lco_oracle::Record r =
+        lco_oracle::integrate(o, {0.0, 4.0 * k_deg, 0.0, 0.0}, 40.0, k_oracle_dt);
+    const lco_oracle::Cycle ca = window(r.t, r.alpha, 35.0, 40.0);
+    const lco_oracle::Cycle cz = window(r.t, r.Hz, 35.0, 40.0);
+    REQUIRE(ca.ok);
+    REQUIRE(cz.ok);
+    CaseSpec c;
+    c.motion.type = MotionType::aeroelastic;
+    c.section.equilibrium.alpha_deg = 0.0;
+    c.section.nonlinear.alpha.cubic = 40.0;
+    c.section.nonlinear.z.cubic = 200.0;
+    const std::vector<LimitCycle> lcos = describing_function_lcos(c, u);
+    REQUIRE(lcos.size() == 1);
+    INFO("oracle A " << ca.amplitude / k_deg << " deg, A_z " << cz.amplitude << " m, f "
+                     << ca.frequency_hz << " Hz; describing function A "
+                     << lcos[0].amplitude / k_deg << " deg, A_z " << lcos[0].plunge_amplitude
+                     << " m, f " << lcos[0].frequency_hz << " Hz, N_z "
+                     << lcos[0].plunge_stiffness);
+    CHECK(lcos[0].stable);
+    CHECK(std::abs(lcos[0].amplitude / ca.amplitude - 1.0) < 0.01);
+    CHECK(std::abs(lcos[0].plunge_amplitude / cz.amplitude - 1.0) < 0.01);
+    CHECK(std::abs(lcos[0].frequency_hz / ca.frequency_hz - 1.0) < 0.002);
 }

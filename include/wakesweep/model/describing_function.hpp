@@ -22,8 +22,10 @@
 // Limit cycle at speed U: the pitch amplitude A whose equivalent section (pitch stiffness
 // N(A) k_alpha, exact p method, Theodorsen's C) flutters at U, i.e. U_F(N(A)) = U; its
 // frequency is that flutter frequency. A branch is stable where U_F(N(A)) grows with A (a
-// larger cycle is then below its own flutter speed and decays back). The plunge spring's
-// nonlinearity is not in the describing function (NaN when z.cubic != 0).
+// larger cycle is then below its own flutter speed and decays back). A plunge nonlinearity
+// enters through its own describing function N_z = 1 + (3/4) c (A_z / l)^2 at the plunge
+// amplitude A_z = |h / (b alpha)| b A of the equivalent section's flutter mode, solved by
+// fixed-point iteration on N_z at every A.
 
 #include "wakesweep/model/case_spec.hpp"
 
@@ -64,10 +66,12 @@ struct StaticEquilibrium {
 StaticEquilibrium static_equilibrium(const CaseSpec& spec, double u_inf);
 
 struct LimitCycle {
-    double amplitude = 0.0;    // pitch amplitude A of da (half peak-to-peak) [rad]
-    double frequency_hz = 0.0; // flutter frequency of the equivalent section [Hz]
-    double stiffness = 1.0;    // N(A) [-]
-    bool stable = false;       // dU_F/dA > 0 on the branch [-]
+    double amplitude = 0.0;        // pitch amplitude A of da (half peak-to-peak) [rad]
+    double frequency_hz = 0.0;     // flutter frequency of the equivalent section [Hz]
+    double stiffness = 1.0;        // N(A) [-]
+    bool stable = false;           // dU_F/dA > 0 on the branch [-]
+    double plunge_amplitude = 0.0; // A_z of the flutter mode [m]
+    double plunge_stiffness = 1.0; // N_z(A_z) [-]
 };
 
 struct LimitCycleOptions {
@@ -77,8 +81,9 @@ struct LimitCycleOptions {
 };
 
 // Every limit cycle the describing function predicts at speed u_inf [m/s] with pitch
-// amplitude up to the divergence guard, by increasing amplitude. Empty if the pitch spring is
-// linear or the case is not modelled (pitch locked, z.cubic != 0, freeplay offset != 0).
+// amplitude up to the divergence guard, by increasing amplitude. Empty if the springs are
+// linear or the case is not modelled (pitch or, with z.cubic != 0, plunge locked; freeplay
+// offset != 0).
 std::vector<LimitCycle> describing_function_lcos(const CaseSpec& spec, double u_inf,
                                                  const LimitCycleOptions& options = {});
 
@@ -90,12 +95,14 @@ struct PredictedLco {
 };
 PredictedLco predicted_lco(const CaseSpec& spec);
 
-// The section's flutter speed [m/s] and frequency [Hz] with pitch stiffness kappa k_alpha
-// (exact p method); NaN if none in range.
+// The section's flutter speed [m/s], frequency [Hz] and mode shape |h / (b alpha)| with pitch
+// stiffness kappa k_alpha and plunge stiffness kappa_z k_z (exact p method); NaN if none.
 struct EquivalentFlutter {
     double speed;
     double frequency_hz;
+    double plunge_ratio;
 };
-EquivalentFlutter equivalent_flutter(const CaseSpec& spec, double pitch_stiffness);
+EquivalentFlutter equivalent_flutter(const CaseSpec& spec, double pitch_stiffness,
+                                     double plunge_stiffness = 1.0);
 
 } // namespace wakesweep::model

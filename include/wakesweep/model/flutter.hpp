@@ -46,6 +46,7 @@
 #include "wakesweep/model/theodorsen.hpp"
 
 #include <complex>
+#include <limits>
 #include <vector>
 
 namespace wakesweep::model {
@@ -105,6 +106,9 @@ struct FlutterPoint {
     double frequency = 0.0;          // Omega_F = omega_F / omega_alpha; NaN if none [-]
     double reduced_frequency = 0.0;  // k_F = omega_F b / U_F = Omega_F / V_F; NaN if none [-]
     ModeKind kind = ModeKind::pitch; // zero-speed identity of the mode that goes unstable [-]
+    // |xi / alpha| = |h| / (b |alpha|) of the flutter mode (first row of A); NaN if none or
+    // plunge or pitch locked [-]
+    double plunge_ratio = std::numeric_limits<double>::quiet_NaN();
 };
 
 // Flutter by the exact p method and by the p-k method (root tracking, bracket, Brent).
