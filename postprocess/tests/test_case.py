@@ -157,7 +157,9 @@ def test_aeroelastic_case_attributes(aeroelastic_cases):
     assert 0.005 < plain["Hz"].max() < 0.04
     assert np.degrees(plain["alpha"]).max() > 5.5
     for key, value in plain.attrs.items():  # extras such as linear.flutter_speed, when written
-        if key.startswith("linear."):
+        if key.startswith("linear.lco_"):  # describing-function cycle: NaN on linear springs
+            assert isinstance(value, float) and np.isnan(value)
+        elif key.startswith("linear."):
             assert isinstance(value, float) and value > 0
 
 

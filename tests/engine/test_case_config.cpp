@@ -237,6 +237,14 @@ TEST_CASE("to_yaml of the default case is the canonical text", "[io][config]") {
                                  "    Hx: null\n"
                                  "    Hz: null\n"
                                  "    alpha_deg: null\n"
+                                 "  nonlinear:\n"
+                                 "    alpha:\n"
+                                 "      cubic: 0.0\n"
+                                 "      quintic: 0.0\n"
+                                 "      freeplay_deg: 0.0\n"
+                                 "      offset_deg: 0.0\n"
+                                 "    z:\n"
+                                 "      cubic: 0.0\n"
                                  "flow:\n"
                                  "  u_inf: 20.0\n"
                                  "  beta_deg: 0.0\n"
@@ -319,8 +327,8 @@ TEST_CASE("parse_case(to_yaml(s)) reproduces s bit for bit", "[io][config]") {
 TEST_CASE("flatten, canonical_parameters and the key list agree with the schema", "[io][config]") {
     const io::Parameters flat = io::flatten(full_case());
     const std::vector<std::string>& keys = io::case_keys();
-    // 12 section + 3 flow + 15 motion + 11 solver + 2 output keys (the schema in config.hpp).
-    REQUIRE(keys.size() == 43);
+    // 17 section + 3 flow + 15 motion + 11 solver + 2 output keys (the schema in config.hpp).
+    REQUIRE(keys.size() == 48);
     REQUIRE(flat.size() == keys.size());
     for (std::size_t i = 0; i < keys.size(); ++i) CHECK(flat[i].first == keys[i]);
     CHECK(flat.front() == std::pair<std::string, std::string>{"section.chord", "0.5"});
@@ -338,8 +346,15 @@ TEST_CASE("flatten, canonical_parameters and the key list agree with the schema"
     CHECK(io::flatten(CaseSpec{})[9].second == "null"); // section.equilibrium.Hx unset
 
     const io::Parameters canon = io::canonical_parameters(full_case());
-    REQUIRE(canon.size() == flat.size() - 2);
-    CHECK(std::equal(canon.begin(), canon.end(), flat.begin()));
+    // without output.* and without the section.nonlinear.* keys at zero (full_case has none
+    // set: the linear springs keep the ids from before those keys)
+    io::Parameters expected_canon = flat;
+    std::erase_if(expected_canon, [](const auto& kv) {
+        return kv.first.rfind("output.", 0) == 0 ||
+               (kv.first.rfind("section.nonlinear.", 0) == 0 && kv.second == "0.0");
+    });
+    REQUIRE(canon.size() == flat.size() - 2 - 5);
+    CHECK(canon == expected_canon);
     CHECK(std::none_of(canon.begin(), canon.end(),
                        [](const auto& kv) { return kv.first.rfind("output.", 0) == 0; }));
     // Output cadence does not change the case identity; physics does.
