@@ -2,6 +2,7 @@
 #include "wakesweep/cli/commands.hpp"
 #include "wakesweep/io/config.hpp"
 #include "wakesweep/io/run_case.hpp"
+#include "wakesweep/io/study_config.hpp"
 
 #include <fmt/core.h>
 
@@ -13,6 +14,7 @@ namespace {
 struct CaseArgs {
     std::string input;
     std::string output;
+    bool ignore_limits = false;
 };
 
 wakesweep::cli::CommandRunner add_case(CLI::App& app) {
@@ -21,11 +23,15 @@ wakesweep::cli::CommandRunner add_case(CLI::App& app) {
     sub->add_option("CASE", args->input, "case file (YAML)")->required()->check(CLI::ExistingFile);
     sub->add_option("-o,--output", args->output, "output file (HDF5, netCDF-4 compatible)")
         ->required();
+    sub->add_flag("--ignore-limits", args->ignore_limits,
+                  "run even a case over the default limits (steps, memory; docs/study-file.md)");
     return [args]() -> int {
         using namespace wakesweep;
         model::CaseSpec spec;
         try {
             spec = io::load_case_file(args->input);
+            // The study's default limits: a typo such as t_end: 1e6 stops before it runs.
+            if (!args->ignore_limits) io::check_case_limits(spec, args->input);
         } catch (const io::InputError& e) {
             fmt::print(stderr, "{}\n", e.what());
             return cli::k_exit_bad_input;

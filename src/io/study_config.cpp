@@ -814,6 +814,18 @@ void check_limits(const model::CaseSpec& spec, const StudyLimits& limits, const 
 
 } // namespace
 
+void check_case_limits(const model::CaseSpec& spec, const std::string& path,
+                       const StudyLimits& limits) {
+    YAML::Node root;
+    try {
+        root = YAML::Load(detail::read_input_file(path, "case"));
+    } catch (const YAML::Exception&) {
+        // The case was parsed already: a file that no longer parses has no better position.
+    }
+    const YAML::Mark first; // line 1, column 1
+    check_limits(spec, limits, path, root, {}, {}, first, 0);
+}
+
 Study parse_study_text(const std::string& text, const std::string& filename,
                        const StudyLoadOptions& options) {
     std::vector<YAML::Node> documents;

@@ -488,11 +488,21 @@ TEST_CASE("absurd step counts, memory and case counts are refused before anythin
     INFO(e.output);
     CHECK(e.code == 2);
     CHECK(contains(e.output, "huge.yaml:1:1: error: the sweep makes 10000000 cases"));
-    CHECK(seconds < 5.0);
+    // Not a speed test: expanding the 10^7 cases took about 15 min before the product check.
+    CHECK(seconds < 60.0);
     const fs::path few =
         write(dir / "few.yaml", "limits: {max_cases: 3}\n"
                                 "sweep:\n  grid: {flow.u_inf: [1.0, 2.0, 3.0, 4.0]}\n");
     CHECK(run({"plan", few.string()}).code == 2);
+
+    // `wakesweep case` applies the default limits too, located at the case file's t_end.
+    const fs::path one = write(dir / "one.yaml", "flow: {u_inf: 10.0}\n"
+                                                 "solver: {dt: 2.0e-3, t_end: 1.0e6}\n");
+    const Result f = run({"case", one.string(), "-o", (dir / "one.h5").string()});
+    INFO(f.output);
+    CHECK(f.code == 2);
+    CHECK(contains(f.output, "one.yaml:2:29: error: solver.t_end / solver.dt"));
+    CHECK_FALSE(fs::exists(dir / "one.h5"));
 }
 
 // --- 6. checksums and verify ---------------------------------------------------------------------

@@ -96,6 +96,11 @@ struct StudyLoadOptions {
     std::function<void(const struct Study&, const StudyCase&)> on_case;
 };
 
+// The same bounds for one case file (`wakesweep case`): throws InputError at the file's
+// solver.t_end (or dt, or its first line) when `spec` is over `limits`.
+void check_case_limits(const model::CaseSpec& spec, const std::string& path,
+                       const StudyLimits& limits = {});
+
 // Reads, parses and validates a study file; throws InputError (also when it cannot be read).
 Study load_study(const std::string& path, const StudyLoadOptions& options = {});
 
