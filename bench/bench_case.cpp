@@ -7,6 +7,7 @@
 //                                     vortices at the end), histories to an in-memory observer;
 //                                     counter step_seconds_at_3000 = the median wall time of the
 //                                     last 100 steps
+//   wake_eval/<kind>/<N>/<threads>    one wake evaluation of that wake with N vortices
 // kind = direct, fmm (fmm_tolerance 1e-10) or auto. Counters from the best iteration;
 // step_cpu_seconds is the largest CPU time of the team's threads (see bench_vortex_sums.cpp),
 // case_cpu_seconds the process CPU time of the case (all threads).
@@ -54,14 +55,23 @@ std::vector<double> team_cpu_seconds(int threads) {
     return t;
 }
 
-void bench_time_step(benchmark::State& state, KernelKind kind, int threads) {
-    constexpr std::size_t n_wake = 3000;
+// The wake of the time_step bench: a wavy sheet of n_wake vortices ending in a rolled-up
+// starting vortex, plus the nascent vortex held at its circle point.
+struct BenchWake {
     FlowParams flow;
-    flow.chord = 1.0, flow.R = 0.25, flow.u_inf = 20.0;
     PlateKinematics kin;
+    std::vector<double> x, z, g;
+    cplx zeta_star;
+    WakeEvaluator::Input in{};
+};
+
+void make_wake(BenchWake& w, std::size_t n_wake, KernelKind kind, int threads) {
+    FlowParams& flow = w.flow;
+    flow.chord = 1.0, flow.R = 0.25, flow.u_inf = 20.0;
+    PlateKinematics& kin = w.kin;
     kin.alpha = 0.05, kin.alpha_dot = 0.8, kin.alpha_ddot = -3.0;
     const double step = flow.u_inf * 1e-3; // travel per step
-    std::vector<double> x, z, g;
+    auto &x = w.x, &z = w.z, &g = w.g;
     const std::size_t n_spiral = n_wake / 10;
     for (std::size_t j = 0; j < n_wake; ++j) {
         if (j < n_wake - n_spiral) { // newest first: the sheet next to the trailing edge
@@ -69,23 +79,59 @@ void bench_time_step(benchmark::State& state, KernelKind kind, int threads) {
             x.push_back(s), z.push_back(0.02 * std::sin(0.4 * s));
             g.push_back(2e-3 * std::cos(0.4 * s));
         } else { // the starting vortex, rolled up at the far end
-            const double u = static_cast<double>(j - (n_wake - n_spiral)) / n_spiral;
+            const double u = static_cast<double>(j - (n_wake - n_spiral)) /
+                             static_cast<double>(n_spiral);
             const double th = 25.0 * std::sqrt(u), r = 0.6 * (1.0 - u) + 0.01;
             x.push_back(0.52 + step * static_cast<double>(n_wake - n_spiral) + r * std::cos(th));
             z.push_back(r * std::sin(th));
             g.push_back(-0.01);
         }
     }
-    const cplx zeta_star(flow.R * 1.05, 0.0);
-    const cplx xs = kin.map(flow).to_physical(zeta_star);
+    w.zeta_star = cplx(flow.R * 1.05, 0.0);
+    const cplx xs = kin.map(flow).to_physical(w.zeta_star);
     x.push_back(xs.real()), z.push_back(xs.imag()), g.push_back(5e-3); // the nascent vortex
-    WakeEvaluator ev(n_wake + 1);
-    WakeEvaluator::Input in{};
+    WakeEvaluator::Input& in = w.in;
     in.x = x.data(), in.z = z.data(), in.gamma = g.data();
-    in.n = n_wake + 1, in.n_moving = n_wake, in.fixed_zeta = &zeta_star;
+    in.n = n_wake + 1, in.n_moving = n_wake, in.fixed_zeta = &w.zeta_star;
     in.kernel.kind = kind;
     in.kernel.threads = threads;
     in.kernel.fmm_tolerance = 1e-10;
+}
+
+// One wake evaluation (both Cauchy sums, velocities, load coefficients) of n_wake vortices.
+void bench_wake_eval(benchmark::State& state, KernelKind kind, std::size_t n_wake, int threads) {
+    BenchWake w;
+    make_wake(w, n_wake, kind, threads);
+    WakeEvaluator ev(n_wake + 1);
+    double best = 1e300, best_cpu = 1e300, sink = 0;
+    for (auto _ : state) {
+        const std::vector<double> c0 = team_cpu_seconds(threads);
+        const auto t0 = std::chrono::steady_clock::now();
+        ev.evaluate(w.flow, w.kin, w.in);
+        const double dt =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const std::vector<double> c1 = team_cpu_seconds(threads);
+        double cpu = 0;
+        for (std::size_t k = 0; k < c0.size(); ++k) cpu = std::max(cpu, c1[k] - c0[k]);
+        sink += ev.coefficients().c_plus.real();
+        state.SetIterationTime(dt);
+        best = std::min(best, dt);
+        best_cpu = std::min(best_cpu, cpu);
+    }
+    benchmark::DoNotOptimize(sink);
+    state.counters["eval_seconds"] = best;
+    state.counters["eval_cpu_seconds"] = best_cpu;
+    state.counters["vortices"] = static_cast<double>(n_wake);
+}
+
+void bench_time_step(benchmark::State& state, KernelKind kind, int threads) {
+    constexpr std::size_t n_wake = 3000;
+    BenchWake w;
+    make_wake(w, n_wake, kind, threads);
+    const FlowParams& flow = w.flow;
+    const PlateKinematics& kin = w.kin;
+    const WakeEvaluator::Input& in = w.in;
+    WakeEvaluator ev(n_wake + 1);
     double best = 1e300, best_cpu = 1e300, sink = 0;
     for (auto _ : state) {
         const std::vector<double> c0 = team_cpu_seconds(threads);
@@ -161,6 +207,18 @@ void bench_long_case(benchmark::State& state, KernelKind kind, int threads) {
 }
 
 const int k_registered = [] {
+    for (const KernelKind kind : {KernelKind::direct, KernelKind::fmm})
+        for (const std::size_t n : {1000, 3000, 10000})
+            for (const int threads : {1, 2}) {
+                const std::string name = std::string("wake_eval/") + kind_name(kind) + "/" +
+                                         std::to_string(n) + "/" + std::to_string(threads);
+                benchmark::RegisterBenchmark(
+                    name.c_str(),
+                    [=](benchmark::State& s) { bench_wake_eval(s, kind, n, threads); })
+                    ->UseManualTime()
+                    ->Unit(benchmark::kMillisecond)
+                    ->Iterations(n > 3000 ? 10 : 40);
+            }
     for (const KernelKind kind : {KernelKind::direct, KernelKind::fmm, KernelKind::automatic})
         for (const int threads : {1, 2}) {
             const std::string tail =
