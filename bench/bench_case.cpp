@@ -79,8 +79,8 @@ void make_wake(BenchWake& w, std::size_t n_wake, KernelKind kind, int threads) {
             x.push_back(s), z.push_back(0.02 * std::sin(0.4 * s));
             g.push_back(2e-3 * std::cos(0.4 * s));
         } else { // the starting vortex, rolled up at the far end
-            const double u = static_cast<double>(j - (n_wake - n_spiral)) /
-                             static_cast<double>(n_spiral);
+            const double u =
+                static_cast<double>(j - (n_wake - n_spiral)) / static_cast<double>(n_spiral);
             const double th = 25.0 * std::sqrt(u), r = 0.6 * (1.0 - u) + 0.01;
             x.push_back(0.52 + step * static_cast<double>(n_wake - n_spiral) + r * std::cos(th));
             z.push_back(r * std::sin(th));

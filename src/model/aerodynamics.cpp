@@ -177,8 +177,17 @@ void WakeEvaluator::finish(const FlowParams& flow, const PlateKinematics& kin, c
     KernelOptions kernel = in.kernel;
     if (in.use_reference_kernel) kernel.kind = KernelKind::reference;
     if (kernel.fmm_workspace == nullptr) kernel.fmm_workspace = &m_fmm;
-    vortex_sum(targets, sources, m_src_g.data(), m_kr.data() + t0, m_ki.data() + t0, kernel);
-    vortex_sum(images, vortices, in.gamma, m_tr.data(), m_ti.data(), kernel);
+    const bool fused =
+        t0 == 0 && (kernel.kind == KernelKind::direct ||
+                    (kernel.kind == KernelKind::automatic && !wake_fmm_preferred(n)));
+    if (fused) {
+        // Both sums in one pass, one division per pair of vortices (wake_sums.hpp).
+        wake_sums(vortices, in.gamma, R, m_kr.data(), m_ki.data(), m_tr.data(), m_ti.data(),
+                  kernel.threads, &m_wake_ws);
+    } else {
+        vortex_sum(targets, sources, m_src_g.data(), m_kr.data() + t0, m_ki.data() + t0, kernel);
+        vortex_sum(images, vortices, in.gamma, m_tr.data(), m_ti.data(), kernel);
+    }
     const cplx u_free = flow.u_inf * std::polar(1.0, flow.beta);
     if (t0 > 0)
         for (std::size_t j = 0; j < t0; ++j) m_lx[j] = u_free.real(), m_lz[j] = u_free.imag();

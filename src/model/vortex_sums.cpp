@@ -2,8 +2,12 @@
 
 #include "wakesweep/model/fmm.hpp"
 
+#include "kernel_targets.hpp"
+
 #include <algorithm>
+#include <cstdlib>
 #include <omp.h>
+#include <string_view>
 
 namespace wakesweep::model {
 
@@ -37,18 +41,13 @@ constexpr std::size_t k_source_block = 1024;
 constexpr std::size_t k_group = 4;
 constexpr std::size_t k_tile_max = 256;
 
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(WAKESWEEP_NO_CLONES)
-#if defined(WAKESWEEP_NO_AVX512)
-#define WAKESWEEP_KERNEL_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
-#else
-#define WAKESWEEP_KERNEL_CLONES                                                                    \
-    __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#endif
-#define WAKESWEEP_INLINE inline __attribute__((always_inline))
-#else
-#define WAKESWEEP_KERNEL_CLONES
-#define WAKESWEEP_INLINE inline
-#endif
+// The divisor of a pair: r2, or 1 for a coincident pair (r2 == 0). Such a pair has dr = di = 0
+// exactly, so its term q dr, q di is zero without a select; the division is unconditional,
+// which GCC vectorises without AVX-512 masks (a conditional `r2 > 0 ? g / r2 : 0` left the
+// AVX2 and baseline builds scalar). For r2 > 0 the quotient is bit for bit g / r2.
+WAKESWEEP_INLINE double safe(double r2) {
+    return r2 + static_cast<double>(r2 == 0.0);
+}
 
 // Sum over sources [0, ns) for the k_group targets at tr, ti, added to acc_re, acc_im.
 WAKESWEEP_INLINE void block_group(const double* __restrict tr, const double* __restrict ti,
@@ -62,19 +61,19 @@ WAKESWEEP_INLINE void block_group(const double* __restrict tr, const double* __r
     for (std::size_t j = 0; j < ns; ++j) {
         const double xr = sr[j], xi = si[j], gj = g[j];
         double dr = t0r - xr, di = t0i - xi, r2 = dr * dr + di * di;
-        double q = r2 > 0.0 ? gj / r2 : 0.0;
+        double q = gj / safe(r2);
         ar0 += q * dr;
         ai0 -= q * di;
         dr = t1r - xr, di = t1i - xi, r2 = dr * dr + di * di;
-        q = r2 > 0.0 ? gj / r2 : 0.0;
+        q = gj / safe(r2);
         ar1 += q * dr;
         ai1 -= q * di;
         dr = t2r - xr, di = t2i - xi, r2 = dr * dr + di * di;
-        q = r2 > 0.0 ? gj / r2 : 0.0;
+        q = gj / safe(r2);
         ar2 += q * dr;
         ai2 -= q * di;
         dr = t3r - xr, di = t3i - xi, r2 = dr * dr + di * di;
-        q = r2 > 0.0 ? gj / r2 : 0.0;
+        q = gj / safe(r2);
         ar3 += q * dr;
         ai3 -= q * di;
     }
@@ -90,19 +89,16 @@ WAKESWEEP_INLINE void block_single(double tr, double ti, const double* __restric
 #pragma omp simd reduction(+ : ar, ai)
     for (std::size_t j = 0; j < ns; ++j) {
         const double dr = tr - sr[j], di = ti - si[j], r2 = dr * dr + di * di;
-        const double q = r2 > 0.0 ? g[j] / r2 : 0.0;
+        const double q = g[j] / safe(r2);
         ar += q * dr;
         ai -= q * di;
     }
     *acc_re += ar, *acc_im += ai;
 }
 
-// A tile of nt targets against all sources, block by block. Each target sees the blocks in
-// source order and, inside a block, the same SIMD reduction whatever tile it sits in (tiles
-// start at multiples of k_group): the sums do not depend on the tiling or the thread count.
-WAKESWEEP_KERNEL_CLONES
-void tile_sum(const double* tr, const double* ti, std::size_t nt, const double* sr,
-              const double* si, const double* g, std::size_t ns, double* acc_re, double* acc_im) {
+WAKESWEEP_INLINE void tile_sum_body(const double* tr, const double* ti, std::size_t nt,
+                                    const double* sr, const double* si, const double* g,
+                                    std::size_t ns, double* acc_re, double* acc_im) {
     const std::size_t groups = nt / k_group;
     for (std::size_t j0 = 0; j0 < ns; j0 += k_source_block) {
         const std::size_t nb = std::min(k_source_block, ns - j0);
@@ -115,28 +111,88 @@ void tile_sum(const double* tr, const double* ti, std::size_t nt, const double* 
     }
 }
 
-int isa_probe() {
-#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__) && !defined(WAKESWEEP_NO_CLONES)
-    // The same tests the target_clones resolver makes.
-#if !defined(WAKESWEEP_NO_AVX512)
-    if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq")) return 2;
+using TileFn = void (*)(const double*, const double*, std::size_t, const double*, const double*,
+                        const double*, std::size_t, double*, double*);
+
+void tile_sum_v0(const double* tr, const double* ti, std::size_t nt, const double* sr,
+                 const double* si, const double* g, std::size_t ns, double* acc_re,
+                 double* acc_im) {
+    tile_sum_body(tr, ti, nt, sr, si, g, ns, acc_re, acc_im);
+}
+WAKESWEEP_TARGET_V3
+void tile_sum_v3(const double* tr, const double* ti, std::size_t nt, const double* sr,
+                 const double* si, const double* g, std::size_t ns, double* acc_re,
+                 double* acc_im) {
+    tile_sum_body(tr, ti, nt, sr, si, g, ns, acc_re, acc_im);
+}
+WAKESWEEP_TARGET_V4
+void tile_sum_v4(const double* tr, const double* ti, std::size_t nt, const double* sr,
+                 const double* si, const double* g, std::size_t ns, double* acc_re,
+                 double* acc_im) {
+    tile_sum_body(tr, ti, nt, sr, si, g, ns, acc_re, acc_im);
+}
+
+// A tile of nt targets against all sources, block by block. Each target sees the blocks in
+// source order and, inside a block, the same SIMD reduction whatever tile it sits in (tiles
+// start at multiples of k_group): the sums do not depend on the tiling or the thread count.
+void tile_sum(const double* tr, const double* ti, std::size_t nt, const double* sr,
+              const double* si, const double* g, std::size_t ns, double* acc_re, double* acc_im) {
+    static const TileFn fn[3] = {tile_sum_v0, tile_sum_v3, tile_sum_v4};
+    fn[static_cast<int>(kernel_isa())](tr, ti, nt, sr, si, g, ns, acc_re, acc_im);
+}
+
+// What the processor runs (the tests the target_clones resolver made before).
+KernelIsa best_isa() {
+#if defined(WAKESWEEP_X86_ISAS)
+#if defined(WAKESWEEP_HAVE_V4)
+    if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+        __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl"))
+        return KernelIsa::x86_64_v4;
 #endif
-    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return 1;
+    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
+        __builtin_cpu_supports("bmi2"))
+        return KernelIsa::x86_64_v3;
 #endif
-    return 0;
+    return KernelIsa::baseline;
+}
+
+KernelIsa choose_isa() {
+    const KernelIsa best = best_isa();
+    const char* env = std::getenv("WAKESWEEP_ISA");
+    if (env == nullptr || *env == '\0') return best;
+    const std::string_view v(env);
+    KernelIsa want = best;
+    if (v == "default" || v == "baseline")
+        want = KernelIsa::baseline;
+    else if (v == "x86-64-v3")
+        want = KernelIsa::x86_64_v3;
+    else if (v == "x86-64-v4")
+        want = KernelIsa::x86_64_v4;
+    // A build the processor cannot run is never chosen: the best one below it is.
+    return std::min(want, best);
 }
 
 } // namespace
 
-const char* cauchy_sum_isa() {
-    switch (isa_probe()) {
-    case 2:
+KernelIsa kernel_isa() {
+    static const KernelIsa isa = choose_isa();
+    return isa;
+}
+
+const char* kernel_isa_name(KernelIsa isa) {
+    switch (isa) {
+    case KernelIsa::x86_64_v4:
         return "x86-64-v4 (AVX-512)";
-    case 1:
+    case KernelIsa::x86_64_v3:
         return "x86-64-v3 (AVX2)";
-    default:
-        return "baseline";
+    case KernelIsa::baseline:
+        break;
     }
+    return "baseline";
+}
+
+const char* cauchy_sum_isa() {
+    return kernel_isa_name(kernel_isa());
 }
 
 void cauchy_sum_accumulate(PointsView targets, PointsView sources, const double* gamma,

@@ -15,6 +15,7 @@
 #include "wakesweep/model/conformal_map.hpp"
 #include "wakesweep/model/fmm.hpp"
 #include "wakesweep/model/vortex_sums.hpp"
+#include "wakesweep/model/wake_sums.hpp"
 
 #include <cstddef>
 #include <vector>
@@ -194,7 +195,8 @@ class WakeEvaluator {
     std::vector<double> m_zdr, m_zdi;              // zeta rates
     WakeCoefficients m_coef;
     const double* m_gamma = nullptr;
-    FmmWorkspace m_fmm; // buffers of the fmm kernel, reused from call to call
+    FmmWorkspace m_fmm;          // buffers of the fmm kernel, reused from call to call
+    WakeSumsWorkspace m_wake_ws; // buffers of wake_sums (the direct kernel of a free wake)
 };
 
 } // namespace wakesweep::model

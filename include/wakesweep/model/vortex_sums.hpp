@@ -44,8 +44,7 @@ void cauchy_sum_reference(PointsView targets, PointsView sources, const double* 
 
 // Direct sum: targets in tiles of up to 256 that each stream the sources in blocks of 1024
 // (24 KiB, L1-resident while the tile's targets are summed over them), four targets sharing
-// every source load; OpenMP over tiles; runtime dispatch to an AVX-512 or AVX2 clone where
-// the processor has it (GCC on x86-64; other compilers and processors get the portable loop).
+// every source load; OpenMP over tiles; the build for kernel_isa().
 void cauchy_sum(PointsView targets, PointsView sources, const double* gamma, double* out_re,
                 double* out_im, const KernelOptions& options = {});
 
@@ -63,7 +62,17 @@ void vortex_sum(PointsView targets, PointsView sources, const double* gamma, dou
 // It depends on the sizes only, never on threads or timing, so a case is reproducible.
 bool fmm_preferred(std::size_t n_targets, std::size_t n_sources);
 
-// Name of the instruction set the direct sum dispatches to on this processor.
+// The instruction set every kernel (direct sum, FMM near field, wake_sums) runs with: each is
+// compiled for x86-64 baseline (SSE2), x86-64-v3 (AVX2, FMA) and x86-64-v4 (AVX-512) and the
+// best the processor supports is chosen once, at the first call. The environment variable
+// WAKESWEEP_ISA = default | x86-64-v3 | x86-64-v4 forces a lower one (e.g. to measure the
+// AVX2 code on an AVX-512 machine); one the processor lacks gives the best below it, any
+// other value is ignored. GCC on x86-64 only; elsewhere every name is the portable build.
+enum class KernelIsa { baseline = 0, x86_64_v3 = 1, x86_64_v4 = 2 };
+KernelIsa kernel_isa();
+const char* kernel_isa_name(KernelIsa isa);
+
+// Name of the instruction set the kernels dispatch to (kernel_isa_name(kernel_isa())).
 const char* cauchy_sum_isa();
 
 } // namespace wakesweep::model

@@ -1,0 +1,22 @@
+#pragma once
+// Private to src/model: the per-ISA compilation of the hot loops (vortex_sums.cpp,
+// wake_sums.cpp). A kernel body is written once as an always-inline function and compiled
+// three times, into functions with the target attributes below; kernel_isa()
+// (vortex_sums.hpp) picks the one every call uses. GCC on x86-64 only; elsewhere (or with
+// WAKESWEEP_NO_CLONES) all three are the portable build.
+
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(WAKESWEEP_NO_CLONES)
+#define WAKESWEEP_X86_ISAS 1
+#define WAKESWEEP_TARGET_V3 __attribute__((target("arch=x86-64-v3")))
+#if !defined(WAKESWEEP_NO_AVX512)
+#define WAKESWEEP_HAVE_V4 1
+#define WAKESWEEP_TARGET_V4 __attribute__((target("arch=x86-64-v4")))
+#else
+#define WAKESWEEP_TARGET_V4 WAKESWEEP_TARGET_V3
+#endif
+#define WAKESWEEP_INLINE inline __attribute__((always_inline))
+#else
+#define WAKESWEEP_TARGET_V3
+#define WAKESWEEP_TARGET_V4
+#define WAKESWEEP_INLINE inline
+#endif
