@@ -1,6 +1,9 @@
 // Benchmarks of the Cauchy sum out(t_i) = sum_j gamma_j / (t_i - s_j) (vortex_sums.hpp):
 //   vortex_sum/<kind>/<N>/<threads>        N sources uniform in a square, targets = sources
 //   vortex_sum_wake/<kind>/<N>/<threads>   N sources on a rolled-up spiral and a wavy sheet
+//   vortex_sum_plain/<N>/1                 the plain omp-simd loop of the same ISA (baseline)
+// Every row runs the build of kernel_isa(): WAKESWEEP_ISA=default|x86-64-v3|x86-64-v4 forces
+// one (vortex_sums.hpp), and the context line vortex_sum_isa names it.
 // kind = direct or fmm (tolerance 1e-10), N = 1e3 ... 1e6, threads = 1, 2.
 // The direct sum at N > 3e4 is timed on an evenly strided subset of 1e9 / N targets (all N
 // sources; 0.16 s per call, so that the best of ten or more calls finds a quiet moment on the
@@ -196,6 +199,60 @@ void bench_sum(benchmark::State& state, bool wake, bool fmm, std::size_t n, int 
     }
 }
 
+// The baseline of the kernel rows (issue 11): the plain one-division-per-pair loop
+//   out_i = sum_j g_j conj(d) / (|d|^2 + 1e-300)
+// with `omp simd`, compiled for the same instruction set as the kernel in use (kernel_isa(),
+// WAKESWEEP_ISA), one target at a time, no tiling.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define BENCH_V3 __attribute__((target("arch=x86-64-v3")))
+#define BENCH_V4 __attribute__((target("arch=x86-64-v4")))
+#else
+#define BENCH_V3
+#define BENCH_V4
+#endif
+#define BENCH_PLAIN_BODY                                                                           \
+    for (std::size_t i = 0; i < nt; ++i) {                                                         \
+        double ar = 0, ai = 0;                                                                     \
+        const double xr = tr[i], xi = ti[i];                                                       \
+        _Pragma("omp simd reduction(+ : ar, ai)") for (std::size_t j = 0; j < ns; ++j) {           \
+            const double dx = xr - sr[j], dy = xi - si[j];                                         \
+            const double q = g[j] / (dx * dx + dy * dy + 1e-300);                                  \
+            ar += q * dx;                                                                          \
+            ai -= q * dy;                                                                          \
+        }                                                                                          \
+        out_re[i] = ar, out_im[i] = ai;                                                            \
+    }
+#define BENCH_PLAIN_ARGS                                                                           \
+    const double *__restrict tr, const double *__restrict ti, std::size_t nt,                      \
+        const double *__restrict sr, const double *__restrict si, const double *__restrict g,      \
+        std::size_t ns, double *__restrict out_re, double *__restrict out_im
+void plain_v0(BENCH_PLAIN_ARGS){BENCH_PLAIN_BODY} BENCH_V3
+    void plain_v3(BENCH_PLAIN_ARGS){BENCH_PLAIN_BODY} BENCH_V4 void plain_v4(BENCH_PLAIN_ARGS) {
+    BENCH_PLAIN_BODY
+}
+
+void bench_plain(benchmark::State& state, std::size_t n) {
+    const Cloud& c = cloud(false, n);
+    std::vector<double> out_re(n), out_im(n);
+    using Fn = void (*)(const double*, const double*, std::size_t, const double*, const double*,
+                        const double*, std::size_t, double*, double*);
+    const Fn fns[3] = {plain_v0, plain_v3, plain_v4};
+    const Fn fn = fns[static_cast<int>(kernel_isa())];
+    double best = 1e300;
+    for (auto _ : state) {
+        const auto t0 = std::chrono::steady_clock::now();
+        fn(c.re.data(), c.im.data(), n, c.re.data(), c.im.data(), c.g.data(), n, out_re.data(),
+           out_im.data());
+        const double dt =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        state.SetIterationTime(dt);
+        best = std::min(best, dt);
+        benchmark::DoNotOptimize(out_re.data());
+    }
+    state.counters["pairs_per_second"] = static_cast<double>(n) * static_cast<double>(n) / best;
+    state.counters["best_seconds"] = best;
+}
+
 // Iterations so that a case takes about two seconds of kernel time (10 to 50).
 benchmark::IterationCount iterations(bool fmm, std::size_t n, int threads) {
     const double pairs = fmm ? 0.0
@@ -224,6 +281,12 @@ const int k_registered = [] {
                         ->Unit(benchmark::kMillisecond)
                         ->Iterations(iterations(fmm, n, threads));
                 }
+    for (const std::size_t n : {1000, 3000, 10000})
+        benchmark::RegisterBenchmark(("vortex_sum_plain/" + std::to_string(n) + "/1").c_str(),
+                                     [=](benchmark::State& st) { bench_plain(st, n); })
+            ->UseManualTime()
+            ->Unit(benchmark::kMillisecond)
+            ->Iterations(n > 3000 ? 10 : 30);
     return 0;
 }();
 

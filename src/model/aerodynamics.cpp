@@ -1,6 +1,8 @@
 #include "wakesweep/model/aerodynamics.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 namespace wakesweep::model {
 
@@ -138,6 +140,7 @@ void WakeEvaluator::reserve(std::size_t cap) {
         if (v->size() < cap) v->resize(cap);
     for (auto* v : {&m_src_r, &m_src_i, &m_src_g})
         if (v->size() < 2 * cap) v->resize(2 * cap);
+    if (m_cells.capacity() < cap) m_cells.reserve(cap);
 }
 
 double WakeEvaluator::locate(const FlowParams& flow, const PlateKinematics& kin, const Input& in,
@@ -200,22 +203,7 @@ void WakeEvaluator::finish(const FlowParams& flow, const PlateKinematics& kin, c
         const cplx u = std::conj((w_tilde - routh) / map.dx_dzeta(z));
         m_lx[j] = u.real(), m_lz[j] = u.imag();
     }
-    if (in.vortex_core > 0.0) {
-        // Lamb-Oseen core as a short-range correction in the physical plane:
-        // conj(u) += Gamma_k / (2 pi i d) * (-exp(-|d|^2 / r_c^2)), cut where it is below 1e-16.
-        const double rc2 = in.vortex_core * in.vortex_core, cut2 = 37.0 * rc2;
-        for (std::size_t j = t0; j < n; ++j) {
-            cplx corr(0, 0);
-            for (std::size_t k = 0; k < n; ++k) {
-                const cplx d(in.x[j] - in.x[k], in.z[j] - in.z[k]);
-                const double r2 = std::norm(d);
-                if (r2 == 0.0 || r2 > cut2) continue;
-                corr -= in.gamma[k] * std::exp(-r2 / rc2) / (k_2pi_i * d);
-            }
-            m_lx[j] += std::conj(corr).real();
-            m_lz[j] += std::conj(corr).imag();
-        }
-    }
+    if (in.vortex_core > 0.0) core_correction(in, t0);
     for (std::size_t j = 0; j < n; ++j) {
         const cplx z(m_zr[j], m_zi[j]);
         cplx xd;
@@ -265,6 +253,46 @@ void WakeEvaluator::finish(const FlowParams& flow, const PlateKinematics& kin, c
     c.dw_te = dw_body(flow, kin, Rc) + te / k_2pi_i;
     c.dw_le = dw_body(flow, kin, -Rc) + le / k_2pi_i;
     m_coef = c;
+}
+
+void WakeEvaluator::core_correction(const Input& in, std::size_t t0) {
+    // Lamb-Oseen core as a short-range correction in the physical plane:
+    // conj(u) += Gamma_k / (2 pi i d) * (-exp(-|d|^2 / r_c^2)), cut where it is below 1e-16
+    // (|d|^2 > 37 r_c^2). Only pairs closer than the cut matter, so the vortices are binned in
+    // square cells of the cut length and each vortex sums over its own and the eight
+    // neighbouring cells: O(N) for a wake of bounded density, and the FMM or direct sums
+    // stay the only long-range work. Order of a target's sum: cells in a fixed order, vortices
+    // in index order inside a cell (reproducible; serial).
+    const std::size_t n = in.n;
+    const double rc2 = in.vortex_core * in.vortex_core, cut2 = 37.0 * rc2, h = std::sqrt(cut2);
+    auto cell = [h](double v) { return static_cast<std::int64_t>(std::floor(v / h)); };
+    auto key = [](std::int64_t cx, std::int64_t cz) {
+        return (static_cast<std::uint64_t>(cx + (std::int64_t{1} << 31)) << 32) |
+               static_cast<std::uint64_t>((cz + (std::int64_t{1} << 31)) & 0xffffffff);
+    };
+    m_cells.resize(n);
+    for (std::size_t k = 0; k < n; ++k)
+        m_cells[k] = {key(cell(in.x[k]), cell(in.z[k])), static_cast<std::uint32_t>(k)};
+    std::sort(m_cells.begin(), m_cells.end());
+    for (std::size_t j = t0; j < n; ++j) {
+        const std::int64_t cx = cell(in.x[j]), cz = cell(in.z[j]);
+        cplx corr(0, 0);
+        for (std::int64_t dx = -1; dx <= 1; ++dx)
+            for (std::int64_t dz = -1; dz <= 1; ++dz) {
+                const std::uint64_t kk = key(cx + dx, cz + dz);
+                auto it = std::lower_bound(m_cells.begin(), m_cells.end(),
+                                           std::pair<std::uint64_t, std::uint32_t>{kk, 0});
+                for (; it != m_cells.end() && it->first == kk; ++it) {
+                    const std::size_t k = it->second;
+                    const cplx d(in.x[j] - in.x[k], in.z[j] - in.z[k]);
+                    const double r2 = std::norm(d);
+                    if (r2 == 0.0 || r2 > cut2) continue;
+                    corr -= in.gamma[k] * std::exp(-r2 / rc2) / (k_2pi_i * d);
+                }
+            }
+        m_lx[j] += std::conj(corr).real();
+        m_lz[j] += std::conj(corr).imag();
+    }
 }
 
 VortexArrays WakeEvaluator::arrays(const double* gamma, bool with_local) const {

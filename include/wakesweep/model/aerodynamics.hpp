@@ -18,6 +18,8 @@
 #include "wakesweep/model/wake_sums.hpp"
 
 #include <cstddef>
+#include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace wakesweep::model {
@@ -195,7 +197,9 @@ class WakeEvaluator {
     std::vector<double> m_zdr, m_zdi;              // zeta rates
     WakeCoefficients m_coef;
     const double* m_gamma = nullptr;
-    FmmWorkspace m_fmm;          // buffers of the fmm kernel, reused from call to call
+    FmmWorkspace m_fmm; // buffers of the fmm kernel, reused from call to call
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> m_cells; // core correction: cell, vortex
+    void core_correction(const Input& in, std::size_t t0);
     WakeSumsWorkspace m_wake_ws; // buffers of wake_sums (the direct kernel of a free wake)
 };
 
