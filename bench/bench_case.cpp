@@ -8,6 +8,8 @@
 //                                     counter step_seconds_at_3000 = the median wall time of the
 //                                     last 100 steps
 //   wake_eval/<kind>/<N>/<threads>    one wake evaluation of that wake with N vortices
+//   long_record/<T>s/far_wake_<D>/1   an aeroelastic record of T = 3, 10, 20 s at dt = 2 ms
+//                                     near flutter, full wake (D = 0) or far wake at D chords
 // kind = direct, fmm (fmm_tolerance 1e-10) or auto. Counters from the best iteration;
 // step_cpu_seconds is the largest CPU time of the team's threads (see bench_vortex_sums.cpp),
 // case_cpu_seconds the process CPU time of the case (all threads).
@@ -206,7 +208,56 @@ void bench_long_case(benchmark::State& state, KernelKind kind, int threads) {
     state.counters["vortices"] = static_cast<double>(vortices);
 }
 
+// A long aeroelastic record: the paper's section (sigma 0.1, mu 0.05, f_z 2.5 Hz, f_alpha
+// 5 Hz) about alpha_e = 0 at 23 m/s (just below its flutter speed), 0.5 deg pitch
+// perturbation, dt = 2 ms, kernel auto, far wake at `distance` chords (0 = full wake).
+void bench_long_record(benchmark::State& state, double t_end, double distance) {
+    CaseSpec spec;
+    spec.section.sigma = 0.1, spec.section.mu = 0.05;
+    spec.section.f_x_hz = 12.5, spec.section.f_z_hz = 2.5, spec.section.f_alpha_hz = 5.0;
+    spec.section.equilibrium.alpha_deg = 0.0;
+    spec.flow.u_inf = 23.0;
+    spec.motion.type = MotionType::aeroelastic;
+    spec.motion.free = {true, true, true};
+    spec.motion.initial.alpha_deg = 0.5;
+    spec.solver.dt = 2e-3;
+    spec.solver.t_end = t_end;
+    spec.solver.kernel = KernelKind::automatic;
+    spec.solver.threads = 1;
+    spec.solver.far_wake.distance = distance;
+    spec.output.wake_every = 0;
+    double best = 1e300, best_cpu = 1e300;
+    std::size_t vortices = 0;
+    for (auto _ : state) {
+        Timing obs;
+        const double c0 = clock_seconds(CLOCK_PROCESS_CPUTIME_ID);
+        const auto t0 = std::chrono::steady_clock::now();
+        Simulation sim(spec);
+        sim.run(obs);
+        const double dt =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        state.SetIterationTime(dt);
+        best = std::min(best, dt);
+        best_cpu = std::min(best_cpu, clock_seconds(CLOCK_PROCESS_CPUTIME_ID) - c0);
+        vortices = obs.n;
+    }
+    state.counters["case_seconds"] = best;
+    state.counters["case_cpu_seconds"] = best_cpu;
+    state.counters["vortices"] = static_cast<double>(vortices);
+}
+
 const int k_registered = [] {
+    for (const double distance : {0.0, 5.0})
+        for (const double t_end : {3.0, 10.0, 20.0}) {
+            const std::string name = "long_record/" + std::to_string(static_cast<int>(t_end)) +
+                                     "s/far_wake_" + std::to_string(static_cast<int>(distance)) +
+                                     "/1";
+            benchmark::RegisterBenchmark(
+                name.c_str(), [=](benchmark::State& s) { bench_long_record(s, t_end, distance); })
+                ->UseManualTime()
+                ->Unit(benchmark::kSecond)
+                ->Iterations(1);
+        }
     for (const KernelKind kind : {KernelKind::direct, KernelKind::fmm})
         for (const std::size_t n : {1000, 3000, 10000})
             for (const int threads : {1, 2}) {

@@ -11,7 +11,7 @@ base:
     type: aeroelastic
     free: [x, z, alpha]
     initial: {Hx: 0.0, Hz: 0.0, alpha_deg: 5.0}
-  solver: {dt: 2.0e-3, t_end: 2.0, wake: free}
+  solver: {dt: 2.0e-3, t_end: 2.0, wake: free, kernel: auto, far_wake: {distance: 5.0}}
   output: {history_every: 1, wake_every: 250}
 sweep:
   list:

@@ -14,7 +14,7 @@ base:
     type: aeroelastic
     free: [x, z, alpha]
     initial: {alpha_deg: 0.5}
-  solver: {dt: 2.0e-3, t_end: 3.0, wake: free}
+  solver: {dt: 2.0e-3, t_end: 3.0, wake: free, kernel: auto, far_wake: {distance: 5.0}}
   output: {history_every: 1, wake_every: 0}
 sweep:
   grid: {section.f_z_hz: [1.5, 2.0, 2.5, 3.0, 3.5]}

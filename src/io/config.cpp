@@ -114,6 +114,8 @@ void visit_schema(CaseSpec& c, V& v) {
     v.choice("solver.kernel", n.kernel, k_kernel_names);
     v.real("solver.fmm_tolerance", n.fmm_tolerance, k_positive);
     v.integer("solver.threads", n.threads, 0);
+    v.real("solver.far_wake.distance", n.far_wake.distance, k_non_negative);
+    v.real("solver.far_wake.spacing", n.far_wake.spacing, k_positive);
 
     v.integer("output.history_every", c.output.history_every, 1);
     v.integer("output.wake_every", c.output.wake_every, 0);

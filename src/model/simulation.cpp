@@ -1,5 +1,7 @@
 #include "wakesweep/model/simulation.hpp"
 
+#include "wakesweep/model/far_wake.hpp"
+
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -390,6 +392,14 @@ CaseOutcome Simulation::run(Observer& observer, const std::atomic<bool>* stop) {
         if (record) observer.history(sample(t, r1, before, after));
         before = after;
         if (m_stage_kutta) shed(t + dt, s); // release the nascent vortex with its final strength
+        if (m_spec.solver.far_wake.distance > 0.0) {
+            // Far wake (far_wake.hpp): amalgamate the vortices beyond the distance.
+            const PlateKinematics k = kin_of(t + dt, s);
+            const cplx te = k.map(m_flow).to_physical(cplx(m_flow.R, 0.0));
+            m_n_free = amalgamate_far_wake(m_x.data(), m_z.data(), m_g.data(), m_n_free, te,
+                                           std::polar(1.0, m_flow.beta), m_flow.chord,
+                                           m_spec.solver.far_wake);
+        }
         out.steps = step + 1;
     }
     out.status = CaseStatus::completed;

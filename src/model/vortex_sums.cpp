@@ -41,12 +41,14 @@ constexpr std::size_t k_source_block = 1024;
 constexpr std::size_t k_group = 4;
 constexpr std::size_t k_tile_max = 256;
 
-// The divisor of a pair: r2, or 1 for a coincident pair (r2 == 0). Such a pair has dr = di = 0
-// exactly, so its term q dr, q di is zero without a select; the division is unconditional,
-// which GCC vectorises without AVX-512 masks (a conditional `r2 > 0 ? g / r2 : 0` left the
-// AVX2 and baseline builds scalar). For r2 > 0 the quotient is bit for bit g / r2.
+// The divisor of a pair: r2 + 1e-300, as in the plain loop the kernel is measured against.
+// A coincident pair (r2 == 0) has dr = di = 0 exactly, so its term q dr, q di is zero without
+// a select (for |gamma| < 1e8, below which g / 1e-300 is finite); the division is
+// unconditional, which GCC vectorises without AVX-512 masks (a conditional
+// `r2 > 0 ? g / r2 : 0` left the AVX2 and baseline builds scalar). For r2 > 1e-284 (distances
+// above 1e-142) the sum is r2 itself, so the quotient is bit for bit g / r2.
 WAKESWEEP_INLINE double safe(double r2) {
-    return r2 + static_cast<double>(r2 == 0.0);
+    return r2 + 1e-300;
 }
 
 // Sum over sources [0, ns) for the k_group targets at tr, ti, added to acc_re, acc_im.

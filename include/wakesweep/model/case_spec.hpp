@@ -91,6 +91,13 @@ struct DivergenceSpec {
     double max_H = 10.0;         // |H - H_e| beyond this ends the case as diverged [m]
 };
 
+// Far-wake model (far_wake.hpp, docs/numerics.md): amalgamation of the vortices beyond
+// `distance` chords behind the trailing edge; 0 = off (every vortex kept).
+struct FarWakeSpec {
+    double distance = 0.0; // [chords]
+    double spacing = 0.1;  // merge spacing at `distance`, growing as (xi / distance)^2 [chords]
+};
+
 struct SolverSpec {
     double dt = 1.0e-3; // time step [s]
     double t_end = 1.0; // final time [s]
@@ -103,6 +110,7 @@ struct SolverSpec {
     KernelKind kernel = KernelKind::direct;
     double fmm_tolerance = 1.0e-10; // FMM error bound per target, relative to sum |terms| [-]
     int threads = 0;                // OpenMP threads of the vortex kernel in this case; 0 = inherit
+    FarWakeSpec far_wake;
 };
 
 struct OutputSpec {

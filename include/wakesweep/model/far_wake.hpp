@@ -1,0 +1,30 @@
+#pragma once
+// Far-wake model (solver.far_wake, docs/numerics.md): vortices more than `distance` chords
+// behind the trailing edge are amalgamated, in the spirit of Spalart's merging (J. Comput.
+// Phys. 1988; criterion growing with the distance from the body). Two vortices that are
+// neighbours in shedding order, both beyond the distance, of the same sign and closer than
+//   s(xi) = spacing * (xi / distance)^2 chords     (xi: chords behind the trailing edge)
+// become one with the sum of their circulations at their circulation-weighted centroid:
+//   G = G_a + G_b,   z = (G_a z_a + G_b z_b) / G,
+// which conserves the circulation (Kelvin's theorem, to round-off) and its first moment
+// (the linear impulse of the wake, the far field's leading terms). Beyond 4 distances
+// neighbours of opposite sign merge as well, at their |G|-weighted centroid (circulation
+// kept; the first moment changes by at most |G_a G_b| / (|G_a| + |G_b|) |z_a - z_b|). Since s
+// grows like xi^2, the wake beyond the distance keeps a bounded number of vortices however
+// long it grows: about distance / spacing, plus one per sign change within 4 distances.
+
+#include "wakesweep/model/case_spec.hpp"
+
+#include <complex>
+#include <cstddef>
+
+namespace wakesweep::model {
+
+// Amalgamates in place the n vortices (x, z, gamma; index 0 the oldest) beyond the far-wake
+// distance behind the trailing edge te (physical plane) along the unit free-stream direction
+// e; returns the new count (order kept). distance == 0: nothing changes.
+std::size_t amalgamate_far_wake(double* x, double* z, double* gamma, std::size_t n,
+                                std::complex<double> te, std::complex<double> e, double chord,
+                                const FarWakeSpec& spec);
+
+} // namespace wakesweep::model
