@@ -5,12 +5,6 @@
 
 namespace wakesweep::model {
 
-namespace {
-// Beyond this many far-wake distances neighbours of opposite sign merge too, so that an
-// oscillating wake (a sign change every half cycle) stays bounded as well.
-constexpr double k_mixed_beyond = 4.0;
-} // namespace
-
 std::size_t amalgamate_far_wake(double* x, double* z, double* gamma, std::size_t n,
                                 std::complex<double> te, std::complex<double> e, double chord,
                                 const FarWakeSpec& spec) {
@@ -32,17 +26,14 @@ std::size_t amalgamate_far_wake(double* x, double* z, double* gamma, std::size_t
             const double xm = std::min(xi, xi_c);
             const double s = spec.spacing * chord * (xm / D) * (xm / D);
             const double dx = xj - x[c], dz = zj - z[c];
-            const bool mixed = xm > k_mixed_beyond * D; // opposite signs merge there too
-            if ((same_sign || mixed) && dx * dx + dz * dz < s * s) {
+            // Same sign only: the centroid is then a convex combination. Merging opposite
+            // signs (at |G| weights, beyond 4 distances) was tried and rejected: it breaks
+            // the first moment and moved the loads near flutter by 4 % RMS (docs/numerics.md).
+            if (same_sign && dx * dx + dz * dz < s * s) {
                 const double g = gc + gj;
-                // Same sign: circulation weights (first moment kept); opposite signs: |G|
-                // weights (a convex combination; the first moment changes by at most
-                // |G_c G_j| / (|G_c| + |G_j|) |z_c - z_j|).
-                const double wc = same_sign ? gc : std::abs(gc);
-                const double wj = same_sign ? gj : std::abs(gj);
-                if (wc + wj != 0.0) {
-                    x[c] = (wc * x[c] + wj * xj) / (wc + wj);
-                    z[c] = (wc * z[c] + wj * zj) / (wc + wj);
+                if (g != 0.0) {
+                    x[c] = (gc * x[c] + gj * xj) / g;
+                    z[c] = (gc * z[c] + gj * zj) / g;
                 } else { // both zero: no moment to keep
                     x[c] = 0.5 * (x[c] + xj), z[c] = 0.5 * (z[c] + zj);
                 }

@@ -5,7 +5,8 @@
 // (20 m/s, decaying) and past it (25 m/s, growing). Tolerances, from the issue: normal force
 // and moment within 0.1 % RMS of the full wake's, decay rate within 0.005 1/s (measured:
 // 3e-5 and 7e-5 RMS, 6e-5 1/s); Kelvin's theorem Gamma_b + sum Gamma_j = Gamma_b0 to
-// round-off with the amalgamated wake.
+// round-off with the amalgamated wake. The record is short for the test's sake; 6- to 20-s
+// records are in docs/numerics.md and bench/ (long_record).
 #include "wakesweep/model/far_wake.hpp"
 #include "wakesweep/model/simulation.hpp"
 
@@ -85,31 +86,62 @@ TEST_CASE("far wake: loads and decay rate of the full wake, Kelvin to round-off"
 }
 
 TEST_CASE("far-wake amalgamation conserves circulation and its first moment", "[far_wake]") {
-    // A same-sign sheet 60 chords long, 0.02 chords spacing (3000 vortices), index 0 oldest
-    // (furthest downstream), with a sign change in the middle.
-    const std::size_t n = 3000;
-    std::vector<double> x(n), z(n), g(n);
-    for (std::size_t j = 0; j < n; ++j) {
-        x[j] = 60.5 - 0.02 * static_cast<double>(j);
-        z[j] = 0.1 * std::sin(0.3 * x[j]);
-        g[j] = (j < 1000 ? -1e-3 : 2e-3) * (1.0 + 0.1 * std::cos(static_cast<double>(j)));
-    }
-    double G0 = 0, Mx0 = 0, Mz0 = 0;
-    for (std::size_t j = 0; j < n; ++j) G0 += g[j], Mx0 += g[j] * x[j], Mz0 += g[j] * z[j];
     FarWakeSpec spec;
     spec.distance = 5.0, spec.spacing = 0.1;
-    std::size_t m = n;
-    for (int pass = 0; pass < 50; ++pass) // repeated, as every step does
-        m = amalgamate_far_wake(x.data(), z.data(), g.data(), m, {0.5, 0.0}, {1.0, 0.0}, 1.0, spec);
-    double G = 0, Mx = 0, Mz = 0, A = 0;
-    for (std::size_t j = 0; j < m; ++j)
-        G += g[j], Mx += g[j] * x[j], Mz += g[j] * z[j], A += std::abs(g[j]) * std::abs(x[j]);
-    INFO("vortices " << n << " -> " << m);
-    CHECK(std::abs(G - G0) <= 1e-14 * std::abs(G0) * 10);
-    CHECK(std::abs(Mx - Mx0) <= 1e-13 * A);
-    CHECK(std::abs(Mz - Mz0) <= 1e-13 * A);
-    // Kept: the 250 within 5 chords, and beyond about distance / spacing = 50 per sign run.
-    CHECK(m < 250 + 2 * 60);
-    // Shedding order kept: x decreasing with the index.
-    for (std::size_t j = 1; j < m; ++j) CHECK(x[j] < x[j - 1]);
+    auto amalgamate = [&](std::vector<double>& x, std::vector<double>& z, std::vector<double>& g) {
+        std::size_t m = x.size();
+        for (int pass = 0; pass < 50; ++pass) // repeated, as every step does
+            m = amalgamate_far_wake(x.data(), z.data(), g.data(), m, {0.5, 0.0}, {1.0, 0.0}, 1.0,
+                                    spec);
+        x.resize(m), z.resize(m), g.resize(m);
+    };
+    auto sheet = [](std::size_t n, double x0, double half_wave, std::vector<double>& x,
+                    std::vector<double>& z, std::vector<double>& g) {
+        // index 0 oldest (furthest downstream), 0.02 chords apart, sign changes every
+        // half_wave chords
+        x.resize(n), z.resize(n), g.resize(n);
+        for (std::size_t j = 0; j < n; ++j) {
+            x[j] = x0 - 0.02 * static_cast<double>(j);
+            z[j] = 0.1 * std::sin(0.3 * x[j]);
+            g[j] = 1e-3 * std::cos(k_pi * x[j] / half_wave) *
+                   (1.0 + 0.1 * std::cos(static_cast<double>(j)));
+        }
+    };
+    SECTION("merges keep sum G and sum G z to round-off") {
+        std::vector<double> x, z, g;
+        sheet(950, 19.5, 3.0, x, z, g); // 0.5 ... 19.5 chords behind the edge
+        double G0 = 0, Mx0 = 0, Mz0 = 0, A = 0;
+        for (std::size_t j = 0; j < x.size(); ++j)
+            G0 += g[j], Mx0 += g[j] * x[j], Mz0 += g[j] * z[j], A += std::abs(g[j] * x[j]);
+        const std::size_t n = x.size();
+        amalgamate(x, z, g);
+        double G = 0, Mx = 0, Mz = 0, Ag = 0;
+        for (std::size_t j = 0; j < x.size(); ++j)
+            G += g[j], Mx += g[j] * x[j], Mz += g[j] * z[j], Ag += std::abs(g[j]);
+        INFO("vortices " << n << " -> " << x.size());
+        CHECK(x.size() < n / 2);
+        CHECK(std::abs(G - G0) <= 1e-14 * Ag);
+        CHECK(std::abs(Mx - Mx0) <= 1e-13 * A);
+        CHECK(std::abs(Mz - Mz0) <= 1e-13 * A);
+    }
+    SECTION("an oscillating wake keeps about one vortex per sign change far downstream") {
+        std::size_t kept[2];
+        for (int k = 0; k < 2; ++k) {
+            std::vector<double> x, z, g;
+            sheet(k == 0 ? 3000 : 12000, k == 0 ? 60.5 : 240.5, 1.0, x, z, g);
+            double G0 = 0, Ag = 0;
+            for (const double v : g) G0 += v, Ag += std::abs(v);
+            amalgamate(x, z, g);
+            double G = 0;
+            for (const double v : g) G += v;
+            CHECK(std::abs(G - G0) <= 1e-13 * Ag);                             // Kelvin
+            for (std::size_t j = 1; j < x.size(); ++j) CHECK(x[j] < x[j - 1]); // order kept
+            kept[k] = x.size();
+        }
+        INFO("60 chords: " << kept[0] << " vortices, 240 chords: " << kept[1]);
+        // 250 within 5 chords, about D / spacing = 50 more, and one per sign change (every
+        // chord): 56 and 236 changes beyond 5 chords
+        CHECK(kept[0] < 250 + 50 + 56 + 20);
+        CHECK(kept[1] < 250 + 50 + 236 + 20);
+    }
 }

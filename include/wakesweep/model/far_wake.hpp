@@ -7,11 +7,10 @@
 // become one with the sum of their circulations at their circulation-weighted centroid:
 //   G = G_a + G_b,   z = (G_a z_a + G_b z_b) / G,
 // which conserves the circulation (Kelvin's theorem, to round-off) and its first moment
-// (the linear impulse of the wake, the far field's leading terms). Beyond 4 distances
-// neighbours of opposite sign merge as well, at their |G|-weighted centroid (circulation
-// kept; the first moment changes by at most |G_a G_b| / (|G_a| + |G_b|) |z_a - z_b|). Since s
-// grows like xi^2, the wake beyond the distance keeps a bounded number of vortices however
-// long it grows: about distance / spacing, plus one per sign change within 4 distances.
+// (the linear impulse of the wake, the far field's leading terms). Since s grows like xi^2,
+// a wake of one sign beyond the distance keeps about distance / spacing vortices however
+// long it grows; an oscillating wake keeps in addition one vortex per sign change (two per
+// cycle of the motion), so its count still grows, slowly (docs/numerics.md).
 
 #include "wakesweep/model/case_spec.hpp"
 
