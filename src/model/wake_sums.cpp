@@ -22,7 +22,7 @@ void wake_sums_reference(PointsView v, const double* gamma, double R, double* K_
 }
 
 bool wake_fmm_preferred(std::size_t n) {
-    constexpr std::size_t k_crossover = 3000;
+    constexpr std::size_t k_crossover = 1200;
     return n >= k_crossover;
 }
 

@@ -41,7 +41,8 @@ void wake_sums(PointsView vortices, const double* gamma, double R, double* K_re,
 
 // The `auto` rule of a wake evaluation of n vortices (a free wake): the FMM (two
 // fmm_cauchy_sum calls) from the crossover measured on the development machine
-// (docs/performance.md), wake_sums below it. Sizes only, so a case is reproducible.
+// (docs/performance.md: n ~ 1000-1200 on AVX-512, below 1000 on AVX2), wake_sums below it.
+// Sizes only, so a case is reproducible.
 bool wake_fmm_preferred(std::size_t n);
 
 // The same sums with the reference loop (two cauchy_sum_reference calls), for the tests.
