@@ -691,6 +691,12 @@ Parameters flatten(const model::CaseSpec& spec) {
 Parameters canonical_parameters(const model::CaseSpec& spec) {
     Parameters out = flatten(spec);
     std::erase_if(out, [](const auto& kv) { return kv.first.rfind("output.", 0) == 0; });
+    // The far wake off (distance 0, its default) is the case as it was before the keys
+    // existed, whatever the spacing: its keys then stay out of the id (existing studies keep
+    // their case ids).
+    if (spec.solver.far_wake.distance == 0.0)
+        std::erase_if(out,
+                      [](const auto& kv) { return kv.first.rfind("solver.far_wake.", 0) == 0; });
     // -0.0 is the same case as 0.0 (to_yaml keeps the sign: a file reads back bit for bit).
     for (auto& kv : out)
         if (kv.second == "-0.0") kv.second = "0.0";

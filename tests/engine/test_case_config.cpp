@@ -98,6 +98,8 @@ void check_same(const CaseSpec& a, const CaseSpec& b) {
     check_same(a.solver.divergence.max_H, b.solver.divergence.max_H, "solver.divergence.max_H");
     CHECK(a.solver.kernel == b.solver.kernel);
     check_same(a.solver.fmm_tolerance, b.solver.fmm_tolerance, "solver.fmm_tolerance");
+    check_same(a.solver.far_wake.distance, b.solver.far_wake.distance, "solver.far_wake.distance");
+    check_same(a.solver.far_wake.spacing, b.solver.far_wake.spacing, "solver.far_wake.spacing");
     CHECK(a.solver.threads == b.solver.threads);
     CHECK(a.output.history_every == b.output.history_every);
     CHECK(a.output.wake_every == b.output.wake_every);
@@ -134,6 +136,7 @@ CaseSpec full_case() {
     c.solver.kernel = model::KernelKind::reference;
     c.solver.fmm_tolerance = 1.0e-8;
     c.solver.threads = 2;
+    c.solver.far_wake = {8.0, 0.2};
     c.output.history_every = 5;
     c.output.wake_every = 0;
     return c;
@@ -273,6 +276,9 @@ TEST_CASE("to_yaml of the default case is the canonical text", "[io][config]") {
                                  "  kernel: direct\n"
                                  "  fmm_tolerance: 1.0e-10\n"
                                  "  threads: 0\n"
+                                 "  far_wake:\n"
+                                 "    distance: 0.0\n"
+                                 "    spacing: 0.1\n"
                                  "output:\n"
                                  "  history_every: 1\n"
                                  "  wake_every: 100\n";
@@ -319,8 +325,8 @@ TEST_CASE("parse_case(to_yaml(s)) reproduces s bit for bit", "[io][config]") {
 TEST_CASE("flatten, canonical_parameters and the key list agree with the schema", "[io][config]") {
     const io::Parameters flat = io::flatten(full_case());
     const std::vector<std::string>& keys = io::case_keys();
-    // 12 section + 3 flow + 15 motion + 11 solver + 2 output keys (the schema in config.hpp).
-    REQUIRE(keys.size() == 43);
+    // 12 section + 3 flow + 15 motion + 13 solver + 2 output keys (the schema in config.hpp).
+    REQUIRE(keys.size() == 45);
     REQUIRE(flat.size() == keys.size());
     for (std::size_t i = 0; i < keys.size(); ++i) CHECK(flat[i].first == keys[i]);
     CHECK(flat.front() == std::pair<std::string, std::string>{"section.chord", "0.5"});
