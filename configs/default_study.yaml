@@ -1,7 +1,8 @@
 # The default study (README quickstart): the paper's aeroelastic cases (Figs. 3-9) at a
 # coarser step than configs/fig*.yaml, and a coarse speed sweep of the paper's section about
-# alpha_e = 0 up to its linear flutter speed (23.64 m/s, `wakesweep linear`). A few minutes
-# on 2 cores; `python3 -m wakesweep report DIR` draws the figures.
+# alpha_e = 0 up to its linear flutter speed (23.64 m/s, `wakesweep linear`), the far wake
+# beyond 5 chords amalgamated (solver.far_wake, docs/numerics.md). Under a minute on 2 cores;
+# `python3 -m wakesweep report DIR` draws the figures.
 study: {name: default, seed: 1, description: "paper cases and a coarse speed sweep"}
 base:
   section: {chord: 1.0, sigma: 0.1, mu: 0.05, f_x_hz: 12.5, f_z_hz: 2.5, f_alpha_hz: 5.0,

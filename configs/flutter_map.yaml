@@ -4,7 +4,8 @@
 # pitch perturbation stops decaying (nonlinear free wake) and sets it beside p-k theory in
 # DIR/study.h5 (group flutter) and DIR/flutter.csv. At f_z = 1.5 Hz flutter (24.97 m/s) and
 # static divergence (24.84 m/s) nearly coincide. Coarse: 2 % tolerance, u dt / l about 0.05,
-# 3 s records; 30 evaluations, about a minute on 2 cores.
+# 3 s records, the far wake beyond 5 chords amalgamated (solver.far_wake: onsets within 0.03 %
+# of the full wake's, docs/numerics.md); 30 evaluations, under a minute on 2 cores.
 # The fine single-point result is configs/flutter_paper_section.yaml.
 study: {name: flutter_map, description: "flutter boundary against the frequency ratio"}
 base:
