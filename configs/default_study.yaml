@@ -1,7 +1,8 @@
 # The default study (README quickstart): the paper's aeroelastic cases (Figs. 3-9) at a
 # coarser step than configs/fig*.yaml, and a coarse speed sweep of the paper's section about
-# alpha_e = 0 up to its linear flutter speed (23.64 m/s, `wakesweep linear`). A few minutes
-# on 2 cores; `python3 -m wakesweep report DIR` draws the figures.
+# alpha_e = 0 up to its linear flutter speed (23.64 m/s, `wakesweep linear`), the far wake
+# beyond 5 chords amalgamated (solver.far_wake, docs/numerics.md). Under a minute on 2 cores;
+# `python3 -m wakesweep report DIR` draws the figures.
 study: {name: default, seed: 1, description: "paper cases and a coarse speed sweep"}
 base:
   section: {chord: 1.0, sigma: 0.1, mu: 0.05, f_x_hz: 12.5, f_z_hz: 2.5, f_alpha_hz: 5.0,
@@ -11,7 +12,7 @@ base:
     type: aeroelastic
     free: [x, z, alpha]
     initial: {Hx: 0.0, Hz: 0.0, alpha_deg: 5.0}
-  solver: {dt: 2.0e-3, t_end: 2.0, wake: free}
+  solver: {dt: 2.0e-3, t_end: 2.0, wake: free, kernel: auto, far_wake: {distance: 5.0}}
   output: {history_every: 1, wake_every: 250}
 sweep:
   list:
