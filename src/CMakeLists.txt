@@ -15,6 +15,14 @@ target_link_libraries(wakesweep
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE yaml-cpp fmt::fmt HDF5::HDF5 hdf5::hdf5_hl wakesweep_warnings wakesweep_sanitize)
 target_compile_definitions(wakesweep PRIVATE WAKESWEEP_VERSION="${PROJECT_VERSION}")
+# The git commit of the sources, refreshed at every build (io/provenance.cpp includes it).
+add_custom_target(wakesweep_git_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DOUT=${PROJECT_BINARY_DIR}/include/wakesweep/git_commit.h
+          -P ${PROJECT_SOURCE_DIR}/cmake/GitCommit.cmake
+  BYPRODUCTS ${PROJECT_BINARY_DIR}/include/wakesweep/git_commit.h
+  COMMENT "wakesweep: git commit of the sources" VERBATIM)
+add_dependencies(wakesweep wakesweep_git_commit)
 if(NOT WAKESWEEP_AVX512)
   # The vortex-sum kernel then has AVX2 and baseline clones only (no AVX-512 code emitted).
   target_compile_definitions(wakesweep PRIVATE WAKESWEEP_NO_AVX512=1)

@@ -4,6 +4,7 @@
 #include "wakesweep/io/config.hpp"
 #include "wakesweep/io/study_config.hpp"
 #include "wakesweep/study/cost.hpp"
+#include "wakesweep/study/resources.hpp"
 #include "wakesweep/study/scheduler.hpp"
 
 #include <fmt/core.h>
@@ -56,8 +57,9 @@ wakesweep::cli::CommandRunner add_plan(CLI::App& app) {
     sub->add_option("STUDY", args->input, "study file (YAML)")
         ->required()
         ->check(CLI::ExistingFile);
-    sub->add_option("-j,--jobs", args->jobs,
-                    "threads to estimate the wall time for (default: all cores)")
+    sub->add_option(
+           "-j,--jobs", args->jobs,
+           "threads to estimate the wall time for (default: the CPUs this process may use)")
         ->check(CLI::PositiveNumber);
     sub->add_option("--write-cases", args->write_cases,
                     "also write each case as DIR/<id>.yaml (a case file for `wakesweep case`)");
@@ -71,9 +73,7 @@ wakesweep::cli::CommandRunner add_plan(CLI::App& app) {
             fmt::print(stderr, "{}\n", e.what());
             return cli::k_exit_bad_input;
         }
-        const int jobs = args->jobs > 0
-                             ? args->jobs
-                             : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+        const int jobs = args->jobs > 0 ? args->jobs : study::default_threads(1);
         std::vector<double> cost;
         std::int64_t steps = 0;
         for (const io::StudyCase& c : study.cases) {

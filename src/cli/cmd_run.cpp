@@ -1,12 +1,14 @@
 // `wakesweep run STUDY.yaml -o DIR`: runs a study (resumable) on threads, or on MPI ranks when
 // started by mpirun/srun, into DIR/study.yaml, DIR/cases/<id>.h5, DIR/study.h5, DIR/summary.csv.
 #include "wakesweep/cli/commands.hpp"
+#include "wakesweep/io/provenance.hpp"
 #include "wakesweep/io/study_case.hpp"
 #include "wakesweep/io/study_config.hpp"
 #include "wakesweep/io/study_index.hpp"
 #include "wakesweep/study/cost.hpp"
 #include "wakesweep/study/flutter_search.hpp"
 #include "wakesweep/study/mpi_farm.hpp"
+#include "wakesweep/study/resources.hpp"
 #include "wakesweep/study/study_runner.hpp"
 
 #include <fmt/core.h>
@@ -21,7 +23,9 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -39,6 +43,7 @@ struct RunArgs {
     int jobs = 0;
     bool force = false;
     bool retry_failed = false;
+    bool accept_version = false;
     std::string shard;
     bool no_fsync = false;
     double progress_every = 0.0;
@@ -98,6 +103,40 @@ void write_atomically(const fs::path& path, const std::string& text) {
     }
     fs::rename(part, path);
 }
+
+// Case files of this study written by another build of wakesweep (attribute wakesweep_build),
+// which a resume runs again unless --accept-version: counted and said once.
+class OtherBuilds {
+  public:
+    void note(const std::string& build) {
+        const std::lock_guard<std::mutex> lock(m_mutex);
+        const std::string name = build.empty() ? "a wakesweep without build attribute" : build;
+        if (m_builds.empty()) {
+            fmt::print(stderr,
+                       "wakesweep run: case files written by {} (this is {}): running them "
+                       "again (--accept-version keeps them)\n",
+                       name, io::build_id());
+            std::fflush(stderr);
+        }
+        ++m_builds[name];
+    }
+    void report() const {
+        const std::lock_guard<std::mutex> lock(m_mutex);
+        if (m_builds.empty()) return;
+        std::size_t total = 0;
+        std::string list;
+        for (const auto& [name, n] : m_builds) {
+            total += n;
+            list += fmt::format("{}{}: {}", list.empty() ? "" : ", ", name, n);
+        }
+        fmt::print("wakesweep run: {} case file{} of another build ran again ({})\n", total,
+                   total == 1 ? "" : "s", list);
+    }
+
+  private:
+    mutable std::mutex m_mutex;
+    std::map<std::string, std::size_t> m_builds;
+};
 
 // One sample per request, as text that every rank parses alike (hex floats are exact).
 std::string encode_samples(const std::vector<study::FlutterSample>& samples) {
@@ -234,6 +273,15 @@ int run_command(const RunArgs& args) {
     }
     const bool root = farm == nullptr || farm->root();
     const bool distributed = farm != nullptr && farm->size() > 1;
+    // N copies started by a scheduler that MPI does not connect would each run the whole study
+    // into one directory: refuse before anything is written.
+    if (const std::string why =
+            study::check_task_world(study::scheduler_task_count(), study::scheduler_task_source(),
+                                    farm != nullptr ? farm->size() : 1, study::mpi_compiled());
+        !why.empty()) {
+        fmt::print(stderr, "wakesweep run: error: {}\n", why);
+        return cli::k_exit_bad_input;
+    }
     try {
         io::Study s;
         try {
@@ -269,9 +317,10 @@ int run_command(const RunArgs& args) {
             return cli::k_exit_failed;
         }
 
-        const int hardware = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+        // Default: the CPUs this process may use (affinity mask, cgroup quota), shared out
+        // between the ranks on this node unless a binding already gave each its own.
         const int ranks_here = farm != nullptr ? std::max(farm->local_size(), 1) : 1;
-        const int jobs = args.jobs > 0 ? args.jobs : std::max(1, hardware / ranks_here);
+        const int jobs = args.jobs > 0 ? args.jobs : study::default_threads(ranks_here);
 
         study::StudyRunOptions options;
         options.jobs = jobs;
@@ -285,6 +334,7 @@ int run_command(const RunArgs& args) {
         if (root) options.progress = ProgressPrinter(tty);
 
         const bool durable = !args.no_fsync;
+        OtherBuilds other_builds;
         // Runs a list of cases of this study (their index = position in the list) in DIR/cases.
         const auto run_cases = [&](const std::vector<io::StudyCase>& list) {
             std::vector<double> cost;
@@ -295,7 +345,17 @@ int run_command(const RunArgs& args) {
             };
             study::CaseStore store;
             store.stored = [&](std::size_t i) {
-                return io::read_study_case(case_path(i), i, list[i].id);
+                std::optional<study::CaseResult> row =
+                    io::read_study_case(case_path(i), i, list[i].id);
+                if (row && !args.accept_version) {
+                    // Written by another build: its numerics may differ, so run it again.
+                    const std::string built = io::stored_build_id(case_path(i));
+                    if (built != io::build_id()) {
+                        other_builds.note(built);
+                        row.reset();
+                    }
+                }
+                return row;
             };
             store.run = [&](std::size_t i, int kernel_threads, const std::atomic<bool>& stop) {
                 model::CaseSpec spec = list[i].spec;
@@ -336,6 +396,7 @@ int run_command(const RunArgs& args) {
         std::fflush(stdout);
         const auto t0 = std::chrono::steady_clock::now();
         const study::StudyRunReport report = run_cases(s.cases);
+        if (root) other_builds.report();
         const double wall =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
@@ -387,11 +448,16 @@ wakesweep::cli::CommandRunner add_run(CLI::App& app) {
         ->required()
         ->check(CLI::ExistingFile);
     sub->add_option("-o,--output", args->output, "output directory")->required();
-    sub->add_option("-j,--jobs", args->jobs,
-                    "threads per process (default: the cores of the node / ranks on it)")
+    sub->add_option(
+           "-j,--jobs", args->jobs,
+           "threads per process (default: the CPUs this process may use, i.e. its affinity "
+           "mask and cgroup quota, shared by the ranks on the node)")
         ->check(CLI::PositiveNumber);
     sub->add_flag("--force", args->force, "run every case again, even those already done");
     sub->add_flag("--retry-failed", args->retry_failed, "run the failed cases again");
+    sub->add_flag("--accept-version", args->accept_version,
+                  "on resume, keep finished case files written by another wakesweep build "
+                  "(by default they run again)");
     sub->add_option("--shard", args->shard,
                     "run only slice i of N (1 <= i <= N), e.g. a job array's task");
     sub->add_flag("--no-fsync", args->no_fsync,

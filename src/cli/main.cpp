@@ -1,5 +1,6 @@
 #include "wakesweep/cli/commands.hpp"
 #include "wakesweep/io/case_writer.hpp"
+#include "wakesweep/io/provenance.hpp"
 
 #include <fmt/core.h>
 
@@ -40,7 +41,8 @@ int main(int argc, char** argv) {
     CLI::App app{"wakesweep: nonlinear free-wake aeroelastic simulations of a typical section, "
                  "run by the thousand"};
     app.require_subcommand(1);
-    app.set_version_flag("--version", wakesweep::io::library_version());
+    wakesweep::io::set_command_line(argc, argv);
+    app.set_version_flag("--version", wakesweep::io::version_text());
     std::map<CLI::App*, CommandRunner> runners;
     for (const Command& c : registry()) {
         CommandRunner run = c.add(app);

@@ -1,6 +1,7 @@
 #include "wakesweep/io/case_writer.hpp"
 
 #include "wakesweep/io/hdf5.hpp"
+#include "wakesweep/io/provenance.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -314,6 +315,7 @@ void CaseWriter::finish(const model::CaseOutcome& outcome, const CaseMetadata& m
                                                     ? library_version()
                                                     : metadata.wakesweep_version);
         file.set_attribute("config", metadata.config);
+        write_provenance(file);
         for (const auto& [name, value] : metadata.attributes) set_attribute(file, name, value);
 
         hdf5::Group parameters = file.create_group("parameters");

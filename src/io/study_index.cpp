@@ -2,6 +2,7 @@
 
 #include "wakesweep/io/case_writer.hpp"
 #include "wakesweep/io/hdf5.hpp"
+#include "wakesweep/io/provenance.hpp"
 #include "wakesweep/study/metrics.hpp"
 
 #include <fmt/format.h>
@@ -266,6 +267,7 @@ void write_h5(const std::string& path, const Study& s, const std::vector<Column>
     file.set_attribute("study_file", s.file);
     file.set_attribute("description", s.description);
     file.set_attribute("wakesweep_version", library_version());
+    write_provenance(file);
     file.set_attribute("cases", static_cast<std::int64_t>(s.cases.size()));
     std::string keys;
     for (const std::string& k : s.swept_keys) keys += (keys.empty() ? "" : ",") + k;
