@@ -1,0 +1,278 @@
+// Provenance and start-up checks of `wakesweep run`: --version and the attributes of every file
+// (CF Conventions/history, version, git commit, build), a resume that re-runs case files of
+// another build unless --accept-version, the refusal of N scheduler tasks that MPI does not
+// connect, and the CPU count behind the default -j (affinity mask, cgroup v1/v2 quotas).
+
+#include "wakesweep/io/case_writer.hpp"
+#include "wakesweep/io/hdf5.hpp"
+#include "wakesweep/io/provenance.hpp"
+#include "wakesweep/study/resources.hpp"
+
+#include <catch2/catch.hpp>
+#include <hdf5.h>
+
+#include <sched.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+using namespace wakesweep;
+
+namespace {
+
+fs::path scratch(const std::string& name) {
+    const fs::path dir = fs::path(WAKESWEEP_BINARY_DIR) / "test-output" / "provenance" / name;
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    return dir;
+}
+
+struct Result {
+    int code = -1;
+    std::string output; // stdout and stderr
+};
+
+// `env_prefix` e.g. "SLURM_STEP_NUM_TASKS=4 " (run through /bin/sh).
+Result run_cli(const std::string& arguments, const std::string& env_prefix = "") {
+    const fs::path log = fs::path(WAKESWEEP_BINARY_DIR) / "test-output" / "provenance" /
+                         ("log-" + std::to_string(::getpid()) + ".txt");
+    const std::string command =
+        env_prefix + "'" + WAKESWEEP_CLI + "' " + arguments + " > '" + log.string() + "' 2>&1";
+    const int status = std::system(command.c_str());
+    Result r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    std::ifstream in(log);
+    std::ostringstream text;
+    text << in.rdbuf();
+    r.output = text.str();
+    return r;
+}
+
+// Six 30-step cases of the paper's section.
+fs::path write_study(const fs::path& dir) {
+    const fs::path p = dir / "study.yaml";
+    std::ofstream(p) << "study: {name: provenance, seed: 1}\n"
+                        "base:\n"
+                        "  section: {sigma: 0.1, mu: 0.05, f_x_hz: 12.5, f_z_hz: 2.5, "
+                        "f_alpha_hz: 5.0}\n"
+                        "  motion: {type: aeroelastic, initial: {alpha_deg: 5.0}}\n"
+                        "  solver: {dt: 4.0e-3, t_end: 0.12}\n"
+                        "  output: {wake_every: 10}\n"
+                        "sweep:\n  grid:\n    flow.u_inf: [8.0, 10.0, 12.0]\n"
+                        "    section.mu: [0.05, 0.1]\n";
+    return p;
+}
+
+std::map<std::string, std::string> string_attributes(const fs::path& file) {
+    const io::hdf5::File f = io::hdf5::File::open_read_only(file.string());
+    std::map<std::string, std::string> out;
+    for (const std::string& name : f.attribute_names())
+        if (f.attribute_class(name) == io::hdf5::AttributeClass::string)
+            out[name] = f.string_attribute(name);
+    return out;
+}
+
+std::set<std::string> case_files(const fs::path& out) {
+    std::set<std::string> names;
+    for (const auto& e : fs::directory_iterator(out / "cases"))
+        if (e.path().extension() == ".h5") names.insert(e.path().string());
+    return names;
+}
+
+ino_t inode(const std::string& path) {
+    struct stat st {};
+    ::stat(path.c_str(), &st);
+    return st.st_ino;
+}
+
+// Rewrites (or, with an empty text, deletes) a root string attribute in place.
+void set_root_attribute(const std::string& path, const char* name, const std::string& text) {
+    const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    REQUIRE(file >= 0);
+    if (H5Aexists(file, name) > 0) REQUIRE(H5Adelete(file, name) >= 0);
+    if (!text.empty()) {
+        const hid_t type = H5Tcopy(H5T_C_S1);
+        H5Tset_size(type, text.size());
+        const hid_t space = H5Screate(H5S_SCALAR);
+        const hid_t attr = H5Acreate2(file, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
+        REQUIRE(H5Awrite(attr, type, text.data()) >= 0);
+        H5Aclose(attr);
+        H5Sclose(space);
+        H5Tclose(type);
+    }
+    REQUIRE(H5Fclose(file) >= 0);
+}
+
+void write_text(const fs::path& p, const std::string& text) {
+    fs::create_directories(p.parent_path());
+    std::ofstream(p) << text;
+}
+
+} // namespace
+
+TEST_CASE("--version names the program version and the git commit", "[cli][provenance]") {
+    const Result r = run_cli("--version");
+    REQUIRE(r.code == 0);
+    CHECK(r.output.find("wakesweep " + io::program_version() + " (git ") != std::string::npos);
+    CHECK(r.output.find(io::git_commit()) != std::string::npos);
+    CHECK(io::build_id().rfind(io::program_version(), 0) == 0);
+}
+
+TEST_CASE("every case file and the study index carry CF Conventions, history and the build",
+          "[cli][provenance]") {
+    const fs::path dir = scratch("attributes");
+    const fs::path out = dir / "out";
+    const Result r = run_cli("run '" + write_study(dir).string() + "' -o '" + out.string() +
+                             "' -j 2 --progress-every 100");
+    REQUIRE(r.code == 0);
+    std::set<std::string> files = case_files(out);
+    REQUIRE(files.size() == 6);
+    files.insert((out / "study.h5").string());
+    for (const std::string& f : files) {
+        INFO(f);
+        const auto a = string_attributes(f);
+        CHECK(a.at("Conventions") == "CF-1.8");
+        CHECK(a.at("wakesweep_version") == io::program_version());
+        CHECK(a.at("wakesweep_git_commit") == io::git_commit());
+        CHECK(a.at("wakesweep_build") == io::build_id());
+        // CF history: a UTC time stamp, the program and the command line that wrote the file.
+        const std::string& h = a.at("history");
+        CHECK(h.size() > 21);
+        CHECK(h[10] == 'T');
+        CHECK(h[19] == 'Z');
+        CHECK(h.find(io::version_text()) != std::string::npos);
+        CHECK(h.find("wakesweep run ") != std::string::npos);
+        CHECK(h.find(" -j 2") != std::string::npos);
+    }
+}
+
+TEST_CASE("a resume re-runs case files of another build and says so, unless --accept-version",
+          "[cli][provenance]") {
+    const fs::path dir = scratch("resume");
+    const fs::path out = dir / "out";
+    const std::string args =
+        "run '" + write_study(dir).string() + "' -o '" + out.string() + "' -j 2";
+    REQUIRE(run_cli(args).code == 0);
+    const std::set<std::string> files = case_files(out);
+    REQUIRE(files.size() == 6);
+    auto it = files.begin();
+    const std::string older = *it++;   // a build before the attribute existed
+    const std::string another = *it++; // another commit
+    set_root_attribute(older, "wakesweep_build", "");
+    set_root_attribute(another, "wakesweep_build", "0.0.9+0123456789ab");
+    std::map<std::string, ino_t> before;
+    for (const std::string& f : files) before[f] = inode(f);
+
+    SECTION("by default they run again, the others are kept") {
+        const Result r = run_cli(args);
+        REQUIRE(r.code == 0);
+        CHECK(r.output.find("running them again (--accept-version keeps them)") !=
+              std::string::npos);
+        CHECK(r.output.find("2 case files of another build ran again") != std::string::npos);
+        CHECK(r.output.find("0.0.9+0123456789ab: 1") != std::string::npos);
+        CHECK(r.output.find("4 skipped") != std::string::npos);
+        for (const std::string& f : files) {
+            INFO(f);
+            CHECK((inode(f) != before[f]) == (f == older || f == another));
+            CHECK(string_attributes(f).at("wakesweep_build") == io::build_id());
+        }
+        const Result again = run_cli(args);
+        CHECK(again.output.find("another build") == std::string::npos);
+        CHECK(again.output.find("6 skipped") != std::string::npos);
+    }
+    SECTION("--accept-version keeps them") {
+        const Result r = run_cli(args + " --accept-version");
+        REQUIRE(r.code == 0);
+        CHECK(r.output.find("another build") == std::string::npos);
+        CHECK(r.output.find("6 skipped") != std::string::npos);
+        for (const std::string& f : files) CHECK(inode(f) == before[f]);
+    }
+}
+
+TEST_CASE("run refuses N scheduler tasks that MPI does not connect, before writing anything",
+          "[cli][provenance][scheduler]") {
+    const fs::path dir = scratch("tasks");
+    const fs::path out = dir / "out";
+    const std::string args =
+        "run '" + write_study(dir).string() + "' -o '" + out.string() + "' -j 1";
+    // srun without --mpi: every task sees SLURM_STEP_NUM_TASKS but no PMI, so a world of 1.
+    const Result r = run_cli(args, "SLURM_STEP_NUM_TASKS=4 ");
+    CHECK(r.code == 2);
+    CHECK(r.output.find("one of 4 tasks (SLURM_STEP_NUM_TASKS=4)") != std::string::npos);
+    CHECK(r.output.find("--shard") != std::string::npos);
+    CHECK_FALSE(fs::exists(out));
+    // One task (a job array's srun -n 1, or the batch script itself) runs.
+    CHECK(run_cli(args, "SLURM_STEP_NUM_TASKS=1 SLURM_NTASKS=8 ").code == 0);
+
+    CHECK(study::check_task_world(0, "", 1, true).empty());
+    CHECK(study::check_task_world(1, "x", 1, false).empty());
+    CHECK(study::check_task_world(4, "x", 4, true).empty());
+    CHECK(study::check_task_world(4, "x", 1, true).find("MPI sees a world of 1") !=
+          std::string::npos);
+    CHECK(study::check_task_world(4, "x", 1, false).find("built without MPI") != std::string::npos);
+}
+
+TEST_CASE("the CPU count obeys the affinity mask and the cgroup v1 and v2 quotas",
+          "[provenance][resources]") {
+    const fs::path root = scratch("cgroup");
+    SECTION("cgroup v2: the smallest quota on the path from the process's cgroup up") {
+        write_text(root / "proc_self_cgroup", "0::/slurm/job_7/step_0\n");
+        write_text(root / "sys/cpu.max", "max 100000\n");
+        write_text(root / "sys/slurm/cpu.max", "800000 100000\n");
+        write_text(root / "sys/slurm/job_7/cpu.max", "250000 100000\n"); // 2.5 CPUs -> 3
+        write_text(root / "sys/slurm/job_7/step_0/cpu.max", "max 100000\n");
+        const auto limit =
+            study::cgroup_cpu_limit((root / "sys").string(), (root / "proc_self_cgroup").string());
+        REQUIRE(limit.has_value());
+        CHECK(*limit == 3);
+    }
+    SECTION("cgroup v2 without a quota") {
+        write_text(root / "proc_self_cgroup", "0::/user.slice\n");
+        write_text(root / "sys/cpu.max", "max 100000\n");
+        write_text(root / "sys/user.slice/cpu.max", "max 100000\n");
+        CHECK_FALSE(
+            study::cgroup_cpu_limit((root / "sys").string(), (root / "proc_self_cgroup").string()));
+    }
+    SECTION("cgroup v1: cfs quota and period of the cpu controller (-1 = none)") {
+        write_text(root / "proc_self_cgroup", "5:memory:/job\n4:cpu,cpuacct:/job\n");
+        write_text(root / "sys/cpu/cpu.cfs_quota_us", "-1\n");
+        write_text(root / "sys/cpu/cpu.cfs_period_us", "100000\n");
+        write_text(root / "sys/cpu/job/cpu.cfs_quota_us", "200000\n");
+        write_text(root / "sys/cpu/job/cpu.cfs_period_us", "100000\n");
+        const auto limit =
+            study::cgroup_cpu_limit((root / "sys").string(), (root / "proc_self_cgroup").string());
+        REQUIRE(limit.has_value());
+        CHECK(*limit == 2);
+    }
+    SECTION("this process: within the affinity mask, at least one") {
+        cpu_set_t set;
+        CPU_ZERO(&set);
+        REQUIRE(::sched_getaffinity(0, sizeof set, &set) == 0);
+        CHECK(study::affinity_cpus() == CPU_COUNT(&set));
+        CHECK(study::default_threads(1) >= 1);
+        CHECK(study::default_threads(1) <= study::affinity_cpus());
+        CHECK(study::default_threads(1000) == 1);
+    }
+}
+
+TEST_CASE("the default -j of run follows the affinity mask (taskset)", "[cli][resources]") {
+    if (std::system("command -v taskset > /dev/null 2>&1") != 0) {
+        WARN("taskset not installed: skipped");
+        return;
+    }
+    const fs::path dir = scratch("taskset");
+    const Result r =
+        run_cli("run '" + write_study(dir).string() + "' -o '" + (dir / "out").string() + "'",
+                "taskset -c 0 ");
+    REQUIRE(r.code == 0);
+    CHECK(r.output.find("with 1 rank x 1 thread") != std::string::npos);
+}
