@@ -1,5 +1,5 @@
 #!/bin/bash
-# Workstation template: runs a wakesweep study on this machine, on all cores (threads), or on
+# Workstation template: runs a wakesweep study on this machine, on its usable cores (threads), or on
 # NP MPI ranks, and resumes it when run again. Ctrl-C stops it cleanly (exit 3).
 #
 #   bash jobs/local_study.sh                                    # configs/default_study.yaml
@@ -12,7 +12,9 @@ cd "$(dirname "$0")/.."
 STUDY=${STUDY:-configs/default_study.yaml}
 OUT=${OUT:-out/$(basename "$STUDY" .yaml)}
 WAKESWEEP=${WAKESWEEP:-./build/wakesweep}
-JOBS=${JOBS:-$(nproc)}
+# Threads per process; unset = wakesweep's default (the CPUs it may use: affinity mask and
+# cgroup quota, shared by the ranks).
+JOBS=${JOBS:-}
 NP=${NP:-1}
 RETRIES=${RETRIES:-0}
 
@@ -20,9 +22,9 @@ RETRIES=${RETRIES:-0}
 attempt=0
 while true; do
     if [ "$NP" -gt 1 ]; then
-        mpirun -np "$NP" --bind-to none "$WAKESWEEP" run "$STUDY" -o "$OUT" -j "$JOBS"
+        mpirun -np "$NP" --bind-to none "$WAKESWEEP" run "$STUDY" -o "$OUT" ${JOBS:+-j "$JOBS"}
     else
-        "$WAKESWEEP" run "$STUDY" -o "$OUT" -j "$JOBS"
+        "$WAKESWEEP" run "$STUDY" -o "$OUT" ${JOBS:+-j "$JOBS"}
     fi
     code=$?
     # 3 = interrupted (e.g. a SIGTERM from outside): resume, up to RETRIES times.

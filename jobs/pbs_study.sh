@@ -40,14 +40,14 @@ fi
 mpirun -np "$NRANKS" --map-by ppr:1:node --bind-to none \
     "$WAKESWEEP" run "$STUDY" -o "$OUT" -j "$JOBS" &
 mpirun_pid=$!
-trap 'kill -TERM "$mpirun_pid" 2> /dev/null' TERM INT
-# A trapped signal ends `wait` early with 128+signal: wait again until mpirun itself has ended,
-# so that code is wakesweep's (3 after a clean stop), not the shell's 143.
-wait "$mpirun_pid"
-code=$?
-while kill -0 "$mpirun_pid" 2> /dev/null; do
+trap 'stopping=1; kill -TERM "$mpirun_pid" 2> /dev/null' TERM INT
+# A trapped signal ends `wait` early with 128+signal: then wait again for mpirun itself, so that
+# code is wakesweep's (3 after a clean stop), not the shell's 143.
+while true; do
+    stopping=0
     wait "$mpirun_pid"
     code=$?
+    [ $code -gt 128 ] && [ $stopping = 1 ] || break
 done
 
 case $code in

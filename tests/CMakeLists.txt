@@ -25,6 +25,10 @@ wakesweep_suite(engine_tests engine)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/CMakeLists.txt)
   add_subdirectory(mpi)
 endif()
+# jobs/ cluster scripts against stub sbatch/srun/qsub/mpirun (and the real binary under srun).
+add_test(NAME jobs_scripts COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/jobs/test_jobs.sh
+         ${PROJECT_SOURCE_DIR} $<TARGET_FILE:wakesweep_cli>)
+set_tests_properties(jobs_scripts PROPERTIES LABELS jobs TIMEOUT 120)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/include_rules.sh)
   add_test(NAME include_rules COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/include_rules.sh ${PROJECT_SOURCE_DIR})
 endif()
