@@ -113,40 +113,125 @@ def _flutter_frame():
 
 def test_flutter_map(tmp_path):
     out = tmp_path / "flutter.png"
-    fig = ws.plot_flutter_map(_flutter_frame(), out=out)
+    df = _flutter_frame()
+    df["linear_divergence_speed"] = [40.0, 35.0, 45.0]
+    fig = ws.plot_flutter_map(df, out=out)
     assert_png(out)
-    ax_speed, ax_freq = fig.axes
+    ax_speed, ax_ratio, ax_freq = fig.axes
     bars = [c for c in ax_speed.containers if isinstance(c, ErrorbarContainer)]
     assert len(bars) == 1
-    assert ax_freq.get_xlabel() == "μ"
-    assert ax_speed.get_ylabel() == "flutter speed u_F [m/s]"
+    assert ax_freq.get_xlabel() == "μ"  # the swept key's own symbol, not a "frequency ratio"
+    assert ax_speed.get_ylabel() == "onset speed [m/s]"
+    assert ax_ratio.get_ylabel() == "nonlinear / linear − 1 [%]"
     assert ax_freq.get_ylabel() == "flutter frequency f_F [Hz]"
     legend = [t.get_text() for t in ax_speed.get_legend().get_texts()]
-    assert len(legend) == 2 and "linear" in legend[1]
+    assert legend == ["linear p-k flutter speed", "linear divergence speed",
+                      "nonlinear free wake (bracket)"]
     # sorted by the parameter
-    lin_line = [ln for ln in ax_speed.lines if ln.get_label().startswith("linear")][0]
+    lin_line = [ln for ln in ax_speed.lines if ln.get_label().startswith("linear p-k")][0]
     np.testing.assert_array_equal(lin_line.get_xdata(), [0.03, 0.05, 0.1])
     np.testing.assert_array_equal(lin_line.get_ydata(), [31.0, 28.0, 24.0])
+    div_line = [ln for ln in ax_speed.lines if ln.get_label() == "linear divergence speed"][0]
+    np.testing.assert_array_equal(div_line.get_ydata(), [45.0, 40.0, 35.0])
+    # the ratio panel shows the 1 % difference the speed panel cannot, with the bracket
+    ratio = [c for c in ax_ratio.containers if isinstance(c, ErrorbarContainer)][0]
+    np.testing.assert_allclose(ratio.lines[0].get_ydata(), [1.0, 1.0, 1.0], rtol=1e-12)
+    np.testing.assert_allclose(ratio.lines[0].get_xdata(), [0.03, 0.05, 0.1])
     with pytest.raises(LookupError):
         ws.plot_flutter_map(pd.DataFrame())
+
+
+def test_flutter_map_on_given_axes_and_grouped(tmp_path):
+    from matplotlib.figure import Figure
+
+    df = pd.concat([_flutter_frame().assign(**{"section.sigma": 0.1}),
+                    _flutter_frame().assign(**{"section.sigma": 0.2})], ignore_index=True)
+    fig = Figure()
+    axes = fig.subplots(3, 1)
+    assert ws.plot_flutter_map(df, x="section.mu", color_by="section.sigma", ax=axes) is fig
+    labels = [t.get_text() for t in axes[0].get_legend().get_texts()]
+    assert sum("σ = 0.1" in t for t in labels) == 2 and sum("σ = 0.2" in t for t in labels) == 2
+    with pytest.raises(ValueError):
+        ws.plot_flutter_map(df, ax=axes[0])  # three panels need three axes
 
 
 def test_scatter(tmp_path):
     df = pd.DataFrame({"flow.u_inf": [10.0, 15.0, 20.0, 25.0],
                        "peak_Hz": [0.02, 0.03, 0.05, np.nan],
+                       "alpha_steady": [0.1, 0.12, 0.14, np.nan],
                        "section.mu": [0.05, 0.05, 0.1, 0.1],
                        "status": ["completed", "completed", "diverged", "failed"]})
+    df.attrs["units"] = {"alpha_steady": "rad"}
     out = tmp_path / "scatter.png"
-    fig = ws.plot_scatter(df, "flow.u_inf", "peak_Hz", out=out)
+    fig = ws.plot_scatter(df, "flow.u_inf", "peak_Hz", group_by=[], out=out)
     assert_png(out)
     ax = fig.axes[0]
     pts = [c for c in ax.collections if isinstance(c, PathCollection)]
     assert [len(p.get_offsets()) for p in pts] == [2, 1]  # completed, diverged; failed left out
-    assert ax.get_xlabel() == "u∞ [m/s]" and ax.get_ylabel() == "peak_Hz"
+    assert ax.get_xlabel() == "u∞ [m/s]" and ax.get_ylabel() == "peak Hz"
+    fig = ws.plot_scatter(df, "flow.u_inf", "alpha_steady", group_by=[])
+    assert fig.axes[0].get_ylabel() == "α steady [deg]"
+    np.testing.assert_allclose(fig.axes[0].collections[0].get_offsets()[:, 1],
+                               np.degrees([0.1, 0.12]))
     fig = ws.plot_scatter(df, "flow.u_inf", "peak_Hz", color_by="section.mu")
     assert len(fig.axes) == 2  # with a colour bar
     with pytest.raises(KeyError):
         ws.plot_scatter(df, "flow.u_inf", "nope")
+
+
+def test_scatter_groups_by_the_study_factors():
+    """Prescribed and aeroelastic cases, or different alpha_e, are never pooled: one series per
+    combination of the other factors, each labelled by its values."""
+    df = pd.DataFrame({"flow.u_inf": [10.0, 20.0] * 4,
+                       "section.equilibrium.alpha_deg": [2.0, 2.0, 5.0, 5.0] * 2,
+                       "motion.type": ["aeroelastic"] * 4 + ["prescribed"] * 4,
+                       "Hz_steady": np.arange(8.0),
+                       "status": ["completed"] * 8})
+    df.attrs["swept_keys"] = "flow.u_inf,section.equilibrium.alpha_deg"
+    df.attrs["units"] = {"Hz_steady": "m"}
+    assert ws.default_groups(df, "flow.u_inf") == ["section.equilibrium.alpha_deg",
+                                                   "motion.type"]
+    fig = ws.plot_scatter(df, "flow.u_inf", "Hz_steady")
+    ax = fig.axes[0]
+    series = [c for c in ax.collections if isinstance(c, PathCollection)]
+    assert len(series) == 4 and all(len(s.get_offsets()) == 2 for s in series)
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert "α_e = 2°, motion = prescribed: completed (2)" in labels
+    assert ax.get_ylabel() == "H_z steady [m]"
+
+
+def test_every_plot_takes_ax_and_reuse_adds_no_colour_bar(sudden_start, aeroelastic_cases):
+    from matplotlib.figure import Figure
+
+    _, paths = aeroelastic_cases
+    fig = Figure()
+    ax = fig.add_subplot()
+    for _ in range(3):
+        assert ws.plot_wake(sudden_start, ax=ax) is fig
+    assert len(fig.axes) == 2  # the plot and one colour bar, not three
+    assert ws.plot_wake(sudden_start, ax=ax, color_by="age") is fig
+    assert len(fig.axes) == 2
+    fig = Figure()
+    ax = fig.add_subplot()
+    assert ws.plot_histories(paths[:3], variables="Hz", ax=ax, color_by="flow.u_inf") is fig
+    assert ws.plot_histories(paths[:3], variables="Hz", ax=ax, color_by="flow.u_inf") is fig
+    assert len(fig.axes) == 2
+    colors = {tuple(ln.get_color()) for ln in ax.lines}
+    assert len(colors) == len({ws.case_params(p)["flow.u_inf"] for p in paths[:3]})
+    fig = Figure()
+    axes = fig.subplots(2, 1)
+    assert ws.plot_histories(paths[:2], variables=("Hz", "alpha"), ax=axes) is fig
+    fig = Figure()
+    ax = fig.add_subplot()
+    assert ws.plot_wagner([sudden_start], ax=ax, color_by="flow.u_inf") is fig
+    df = pd.DataFrame({"flow.u_inf": [1.0, 2.0], "y": [3.0, 4.0], "status": ["completed"] * 2})
+    fig = Figure()
+    ax = fig.add_subplot()
+    for _ in range(2):
+        assert ws.plot_scatter(df, "flow.u_inf", "y", color_by="flow.u_inf", ax=ax) is fig
+    assert len(fig.axes) == 2
+    with pytest.raises(ValueError):
+        ws.plot_wake(sudden_start, color_by="nope")
 
 
 def test_legend_keys():

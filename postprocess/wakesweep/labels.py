@@ -62,6 +62,25 @@ HISTORY_LABELS = {
 IGNORED_KEYS_PREFIXES = ("output.", "solver.threads", "solver.kernel", "solver.fmm_tolerance")
 
 
+# Study-index metric suffixes (study/metrics.hpp) -> words.
+_METRIC_WORDS = {"steady": "steady", "peak": "peak", "final": "final",
+                 "frequency_hz": "frequency", "damping_ratio": "damping ratio"}
+
+
+def column_symbol(key: str) -> str:
+    """A readable name of a study column: 'α steady' for alpha_steady, 'u∞' for flow.u_inf,
+    'linear flutter speed' for linear_flutter_speed."""
+    if key in PARAM_LABELS or key.replace("__", ".") in PARAM_LABELS:
+        return param_symbol_unit(key)[0]
+    for var in sorted(HISTORY_LABELS, key=len, reverse=True):
+        if key.startswith(var + "_"):
+            rest = key[len(var) + 1:]
+            return f"{HISTORY_LABELS[var][0]} {_METRIC_WORDS.get(rest, rest.replace('_', ' '))}"
+    if "." in key:
+        return key
+    return key.replace("_hz", "").replace("_", " ")
+
+
 def _guess_unit(key: str) -> str:
     last = key.rsplit(".", 1)[-1]
     if last.endswith("_deg"):
@@ -77,7 +96,7 @@ def _guess_unit(key: str) -> str:
     return ""
 
 
-def param_symbol_unit(key: str):
+def param_symbol_unit(key: str) -> tuple[str, str]:
     """(symbol, unit) of a dotted parameter key or study column."""
     if key in PARAM_LABELS:
         return PARAM_LABELS[key]
@@ -93,7 +112,7 @@ def axis_label(key: str) -> str:
     return f"{sym} [{unit}]" if unit else sym
 
 
-def format_value(value) -> str:
+def format_value(value: object) -> str:
     if isinstance(value, float):
         if value == 0 or 1e-3 <= abs(value) < 1e5:
             return f"{value:.6g}"
@@ -101,7 +120,7 @@ def format_value(value) -> str:
     return str(value)
 
 
-def param_text(key: str, value) -> str:
+def param_text(key: str, value: object) -> str:
     """'u∞ = 10 m/s', 'α0 = 5°', 'free = [z]'."""
     sym, unit = param_symbol_unit(key)
     text = format_value(value)

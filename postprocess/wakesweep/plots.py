@@ -8,14 +8,26 @@ saves it there (PNG by the file's suffix, ``dpi`` 150).
 from __future__ import annotations
 
 import os
+from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING, Any, Union
 
 import numpy as np
+from matplotlib.axes import Axes
 from matplotlib.colors import Normalize
 from matplotlib.figure import Figure
 
 from . import labels, theory
 from .case import WakeSnapshot, case_params, column, load_case, wake_snapshot
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+PathLike = Union[str, "os.PathLike[str]"]
+# One case or several: paths, or what load_case returned.
+Cases = Union[PathLike, Any, Sequence[Any]]
+# Where to draw: a new figure (None), one Axes, or one Axes per panel.
+AxesArg = Union[Axes, Sequence[Axes], None]
 
 DPI = 150
 # Paper's headline parameters, shown in titles when they do not vary between the cases.
@@ -23,7 +35,7 @@ _HEADLINE_KEYS = ("flow.u_inf", "motion.initial.alpha_deg", "motion.initial.Hx_d
                   "motion.initial.Hz_dot", "motion.free")
 
 
-def _finish(fig: Figure, out):
+def _finish(fig: Figure, out: PathLike | None) -> Figure:
     if out is not None:
         out = Path(out)
         out.parent.mkdir(parents=True, exist_ok=True)
@@ -31,18 +43,73 @@ def _finish(fig: Figure, out):
     return fig
 
 
-def _as_cases(cases) -> list:
+def _axes_list(ax: AxesArg, n: int, figsize: tuple[float, float],
+               sharex: bool = True) -> tuple[Figure, list[Axes]]:
+    """The figure and the n panels to draw on: new ones, or the caller's (one Axes for n = 1,
+    or a sequence of n)."""
+    if ax is None:
+        fig = Figure(figsize=figsize, layout="constrained")
+        return fig, list(fig.subplots(n, 1, sharex=sharex, squeeze=False)[:, 0])
+    axes = [ax] if isinstance(ax, Axes) else list(ax)
+    if len(axes) != n:
+        raise ValueError(f"ax: this plot has {n} panel(s), got {len(axes)} axes")
+    return axes[0].figure, axes
+
+
+def _colorbar(fig: Figure, ax: Axes, mappable: Any, label: str, **kwargs: Any) -> Any:
+    """A colour bar for ``ax``; the one this package put there before is removed first, so
+    that drawing again on the same axes does not stack colour bars."""
+    old = getattr(ax, "_wakesweep_colorbar", None)
+    if old is not None:
+        try:
+            old.remove()
+        except (AttributeError, ValueError, KeyError):
+            pass
+    cbar = fig.colorbar(mappable, ax=ax, **kwargs)
+    cbar.set_label(label)
+    ax._wakesweep_colorbar = cbar  # type: ignore[attr-defined]
+    return cbar
+
+
+def _color_values(cases: Sequence[Any], color_by: str) -> np.ndarray:
+    values = []
+    for c in cases:
+        v = case_params(c).get(color_by)
+        if not isinstance(v, (int, float)) or isinstance(v, bool):
+            raise KeyError(f"color_by: {color_by!r} is not a numeric parameter of "
+                           f"{_case_name(c)}")
+        values.append(float(v))
+    return np.asarray(values)
+
+
+def _line_colors(fig: Figure, ax: Axes, cases: Sequence[Any],
+                 color_by: str | None) -> list[Any]:
+    """Line colours: matplotlib's cycle, or by the parameter ``color_by`` (viridis, with a
+    colour bar on ``ax``)."""
+    if color_by is None:
+        return [f"C{i % 10}" for i in range(len(cases))]
+    from matplotlib.cm import ScalarMappable
+
+    values = _color_values(cases, color_by)
+    lo, hi = float(values.min()), float(values.max())
+    norm = Normalize(lo, hi if hi > lo else lo + 1.0)
+    sm = ScalarMappable(norm=norm, cmap="viridis")
+    _colorbar(fig, ax, sm, labels.axis_label(color_by))
+    return [sm.to_rgba(v) for v in values]
+
+
+def _as_cases(cases: Cases) -> list[Any]:
     if isinstance(cases, (str, os.PathLike)) or hasattr(cases, "attrs"):
         cases = [cases]
     return [load_case(c) if isinstance(c, (str, os.PathLike)) else c for c in cases]
 
 
-def _case_name(case) -> str:
+def _case_name(case: Any) -> str:
     path = getattr(case, "path", None) or getattr(case, "encoding", {}).get("source", "")
     return Path(path).stem if path else "case"
 
 
-def varying_keys(params_list) -> list:
+def varying_keys(params_list: Sequence[Mapping[str, Any]]) -> list[str]:
     """The parameter keys whose values differ between the cases (output settings excluded),
     in the order of the first case."""
     if len(params_list) < 2:
@@ -61,7 +128,7 @@ def varying_keys(params_list) -> list:
     return keys
 
 
-def legend_keys(params_list) -> list:
+def legend_keys(params_list: Sequence[Mapping[str, Any]]) -> list[str]:
     """The varying keys worth a legend: the paper's headline keys first, and a key left out
     when it equals one already kept in every case (e.g. α_e set to α0)."""
     keys = varying_keys(params_list)
@@ -73,7 +140,8 @@ def legend_keys(params_list) -> list:
     return kept
 
 
-def _legend_labels(cases, label_by):
+def _legend_labels(cases: Sequence[Any],
+                   label_by: str | Sequence[str] | None) -> tuple[list[str], str]:
     params = [case_params(c) for c in cases]
     keys = legend_keys(params) if label_by is None else (
         [label_by] if isinstance(label_by, str) else list(label_by))
@@ -86,7 +154,7 @@ def _legend_labels(cases, label_by):
     return out, headline(params[0], exclude=set(keys) | set(varying_keys(params)))
 
 
-def headline(params, exclude=()) -> str:
+def headline(params: Mapping[str, Any], exclude: Iterable[str] = ()) -> str:
     """'u∞ = 10 m/s, α0 = 5°, free: x, z (no pitch)': the paper's headline parameters of a
     case, those in ``exclude`` left out."""
     parts = []
@@ -104,14 +172,18 @@ def headline(params, exclude=()) -> str:
     return ", ".join(parts)
 
 
-def plot_histories(cases, variables=("Hz", "alpha"), label_by=None, relative=False,
-                   title=None, out=None) -> Figure:
+def plot_histories(cases: Cases, variables: str | Sequence[str] = ("Hz", "alpha"),
+                   label_by: str | Sequence[str] | None = None, relative: bool = False,
+                   title: str | None = None, ax: AxesArg = None, color_by: str | None = None,
+                   out: PathLike | None = None) -> Figure:
     """Time histories of one case or a set of cases (paper Figs. 4, 5, 7).
 
     One panel per variable (default H_z [m] and α [deg]; angles shown in degrees), one line per
     case, legend by the parameters that vary between the cases (or ``label_by``, a key or list
     of keys). ``relative=True`` plots the change from t = 0, e.g. the displacement from the
-    equilibrium a case starts in (Fig. 7).
+    equilibrium an impulse case starts in (Fig. 7). ``ax``: draw on these axes (one per
+    variable) instead of a new figure; ``color_by``: colour the lines by this numeric parameter
+    (viridis, colour bar on the last panel) instead of the colour cycle.
     """
     cases = _as_cases(cases)
     if not cases:
@@ -120,28 +192,33 @@ def plot_histories(cases, variables=("Hz", "alpha"), label_by=None, relative=Fal
         variables = [v for v in variables.split(",") if v]
     names, auto_title = _legend_labels(cases, label_by)
     longest = max(len(n) for n in names) if len(cases) > 1 else 0
-    fig = Figure(figsize=(min(6.5 + 0.065 * longest, 13.0), 2.6 * len(variables) + 0.6),
-                 layout="constrained")
-    axes = fig.subplots(len(variables), 1, sharex=True, squeeze=False)[:, 0]
-    for ax, var in zip(axes, variables):
-        for case, name in zip(cases, names):
+    fig, axes = _axes_list(ax, len(variables),
+                           (min(6.5 + 0.065 * longest, 13.0), 2.6 * len(variables) + 0.6))
+    colors = _line_colors(fig, axes[-1], cases, color_by)
+    for panel, var in zip(axes, variables):
+        for case, name, color in zip(cases, names, colors):
             t = column(case, "time")
             if var not in case:
                 raise KeyError(f"{_case_name(case)} has no history {var!r}")
             y = column(case, var).astype(float) * labels.history_factor(var)
             if relative and len(y):
                 y = y - y[0]
-            ax.plot(t, y, lw=1.2, label=name)
-        ax.set_ylabel(labels.history_label(var, relative))
-        ax.grid(True, alpha=0.3)
+            panel.plot(t, y, lw=1.2, label=name, color=color)
+        panel.set_ylabel(labels.history_label(var, relative))
+        panel.grid(True, alpha=0.3)
     axes[-1].set_xlabel("t [s]")
-    if len(cases) > 1 or names[0] != _case_name(cases[0]):
+    if color_by is None and (len(cases) > 1 or names[0] != _case_name(cases[0])):
         axes[0].legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.01, 1.0))
-    fig.suptitle(title if title is not None else auto_title, fontsize="medium")
+    if ax is None:
+        fig.suptitle(title if title is not None else auto_title, fontsize="medium")
+    elif title:
+        axes[0].set_title(title, fontsize="medium")
     return _finish(fig, out)
 
 
-def plot_wake(snapshot, t=None, clip_percentile=98.0, ax=None, title=None, out=None) -> Figure:
+def plot_wake(snapshot: WakeSnapshot | Any, t: float | None = None,
+              clip_percentile: float = 98.0, ax: Axes | None = None, title: str | None = None,
+              color_by: str = "gamma", out: PathLike | None = None) -> Figure:
     """A wake snapshot (paper Figs. 6, 8, 9): vortices coloured by their circulation with a
     diverging colormap centred at 0 (red counter-clockwise, blue clockwise), and the plate as a
     segment of chord l through the midchord at the angle of that time.
@@ -149,8 +226,12 @@ def plot_wake(snapshot, t=None, clip_percentile=98.0, ax=None, title=None, out=N
     ``snapshot``: a :class:`WakeSnapshot`, or a case / case file, with ``t`` the time wanted
     (nearest stored snapshot; None = the last). The colour scale is symmetric, ±the
     ``clip_percentile`` of |Γ| (the starting vortex would otherwise wash out the rest); the
-    colour bar is extended where it clips.
+    colour bar is extended where it clips. ``color_by="age"`` colours by shedding order
+    instead (0 = the oldest vortex, the starting one). Drawing again on the same ``ax``
+    replaces the colour bar instead of adding one.
     """
+    if color_by not in ("gamma", "age"):
+        raise ValueError(f"plot_wake: color_by must be 'gamma' or 'age', not {color_by!r}")
     if not isinstance(snapshot, WakeSnapshot):
         snapshot = wake_snapshot(snapshot, t)
     (xl, zl), (xt, zt) = snapshot.plate()
@@ -168,18 +249,23 @@ def plot_wake(snapshot, t=None, clip_percentile=98.0, ax=None, title=None, out=N
     else:
         fig = ax.figure
     gamma = snapshot.gamma
-    vmax = float(np.percentile(np.abs(gamma), clip_percentile)) if len(gamma) else 1.0
-    if not vmax > 0:
-        vmax = float(np.max(np.abs(gamma), initial=0.0)) or 1.0
-    norm = Normalize(vmin=-vmax, vmax=vmax)
-    sc = ax.scatter(snapshot.x, snapshot.z, c=gamma, cmap="RdBu_r", norm=norm, s=9,
-                    edgecolors="none")
-    clipped = np.max(np.abs(gamma), initial=0.0) > vmax
     wide = (xlim[1] - xlim[0]) > 2.5 * (zlim[1] - zlim[0])
-    cbar = fig.colorbar(sc, ax=ax, extend="both" if clipped else "neither",
-                        orientation="horizontal" if wide else "vertical",
-                        shrink=0.5 if wide else 0.9, aspect=40 if wide else 20)
-    cbar.set_label("vortex circulation Γ [m²/s] (counter-clockwise +)")
+    bar = dict(orientation="horizontal" if wide else "vertical", shrink=0.5 if wide else 0.9,
+               aspect=40 if wide else 20)
+    if color_by == "age":
+        age = np.arange(len(gamma), dtype=float)
+        sc = ax.scatter(snapshot.x, snapshot.z, c=age, cmap="viridis", s=9, edgecolors="none")
+        _colorbar(fig, ax, sc, "shedding order (0 = oldest)", **bar)
+    else:
+        vmax = float(np.percentile(np.abs(gamma), clip_percentile)) if len(gamma) else 1.0
+        if not vmax > 0:
+            vmax = float(np.max(np.abs(gamma), initial=0.0)) or 1.0
+        norm = Normalize(vmin=-vmax, vmax=vmax)
+        sc = ax.scatter(snapshot.x, snapshot.z, c=gamma, cmap="RdBu_r", norm=norm, s=9,
+                        edgecolors="none")
+        clipped = np.max(np.abs(gamma), initial=0.0) > vmax
+        _colorbar(fig, ax, sc, "vortex circulation Γ [m²/s] (counter-clockwise +)",
+                  extend="both" if clipped else "neither", **bar)
     ax.plot([xl, xt], [zl, zt], color="black", lw=2.5, solid_capstyle="butt", label="plate")
     ax.plot([snapshot.Hx], [snapshot.Hz], "o", color="black", ms=3)
     ax.set_xlim(*xlim)
@@ -204,7 +290,7 @@ def plot_wake(snapshot, t=None, clip_percentile=98.0, ax=None, title=None, out=N
 _LOAD_NAMES = {"Fn": "Fn", "Fn_rk": "Fn_rk (RK mean over the step)"}
 
 
-def wagner_response(case, load="Fn"):
+def wagner_response(case: Any, load: str = "Fn") -> tuple[np.ndarray, np.ndarray]:
     """(s, load / (ρ π l U² α)) of a sudden start: s = 2Ut/l, α = the case's
     motion.initial.alpha_deg; normalised by the linearised steady normal force as in the paper
     (Fig. 3). ``load``: the history to use, ``"Fn"`` or ``"Fn_rk"`` (the Runge-Kutta-weighted
@@ -222,14 +308,17 @@ def wagner_response(case, load="Fn"):
     return s, column(case, load) / (rho * np.pi * chord * u * u * alpha)
 
 
-def plot_wagner(cases, label_by=None, loads=("Fn", "Fn_rk"), exact=True, jones=True,
-                out=None) -> Figure:
+def plot_wagner(cases: Cases, label_by: str | Sequence[str] | None = None,
+                loads: str | Sequence[str] = ("Fn", "Fn_rk"), exact: bool = True,
+                jones: bool = True, ax: Axes | None = None, color_by: str | None = None,
+                out: PathLike | None = None) -> Figure:
     """The Wagner comparison (paper Fig. 3): the normal force of sudden-start cases,
     Fn/(ρ π l U² α), against s = 2Ut/l, with the exact Wagner function (computed here from
     C(p) = K1/(K0+K1), see :func:`wakesweep.theory.wagner_exact`) and R. T. Jones'
     approximation. ``loads``: which load histories to draw per case (``Fn`` and its RK step
     mean ``Fn_rk`` by default; a discrete-vortex run starts from 0, not from Wagner's 1/2, so
-    compare from s ≈ 1 on)."""
+    compare from s ≈ 1 on). ``ax``: draw there; ``color_by``: colour each case by this numeric
+    parameter (colour bar) instead of the colour cycle."""
     cases = _as_cases(cases)
     if isinstance(loads, str):
         loads = [v for v in loads.split(",") if v]
@@ -237,15 +326,15 @@ def plot_wagner(cases, label_by=None, loads=("Fn", "Fn_rk"), exact=True, jones=T
     if len(cases) == 1:
         p = case_params(cases[0])
         names = [f"{p.get('solver.wake')} wake, dt = {labels.format_value(p.get('solver.dt'))} s"]
-    fig = Figure(figsize=(7.0, 4.4), layout="constrained")
-    ax = fig.add_subplot()
+    fig, (ax,) = _axes_list(ax, 1, (7.0, 4.4))
+    colors = _line_colors(fig, ax, cases, color_by)
     s_max = 0.0
     markers = {"Fn": "o-", "Fn_rk": "^:"}
     for n, (case, name) in enumerate(zip(cases, names)):
         for load in loads:
             s, ratio = wagner_response(case, load)
             s_max = max(s_max, float(np.max(s, initial=0.0)))
-            ax.plot(s, ratio, markers.get(load, "o-"), ms=3, lw=1.2, color=f"C{n}", zorder=3,
+            ax.plot(s, ratio, markers.get(load, "o-"), ms=3, lw=1.2, color=colors[n], zorder=3,
                     markevery=max(1, len(s) // 40), label=f"wakesweep, {name}: {_LOAD_NAMES.get(load, load)}")
     s_grid = np.linspace(0.0, max(s_max, 1.0), 400)
     if exact:
@@ -265,7 +354,7 @@ def plot_wagner(cases, label_by=None, loads=("Fn", "Fn_rk"), exact=True, jones=T
     return _finish(fig, out)
 
 
-def _study_frame(obj, loader):
+def _study_frame(obj: Any, loader: Any) -> Any:
     if isinstance(obj, (str, os.PathLike)):
         return loader(obj)
     return obj
@@ -276,7 +365,7 @@ _FLUTTER_RESULTS = ("flutter_speed", "flutter_frequency_hz", "linear_flutter_spe
                     "linear_flutter_frequency_hz", "ratio")
 
 
-def flutter_parameter_columns(df) -> list:
+def flutter_parameter_columns(df: "pd.DataFrame") -> list[str]:
     """The swept-parameter columns of a flutter table (not results, not bookkeeping)."""
     skip = set(_FLUTTER_RESULTS) | {"point", "status", "message", "kind", "n_evaluations"}
     out = []
@@ -291,7 +380,7 @@ def flutter_parameter_columns(df) -> list:
     return out
 
 
-def _uncertainty(df, base):
+def _uncertainty(df: "pd.DataFrame", base: str) -> np.ndarray | None:
     """Half-width of the bracket of a flutter result, whichever way the index names it."""
     for name in (f"{base}_uncertainty", f"{base}_unc", f"{base}_error", f"{base}_err"):
         if name in df.columns:
@@ -303,108 +392,209 @@ def _uncertainty(df, base):
     return None
 
 
-def plot_flutter_map(flutter, x=None, out=None) -> Figure:
-    """The flutter map: flutter speed [m/s] and frequency [Hz] from the nonlinear free-wake
-    runs (error bars: the bracket) and from linear p-k theory, against a swept parameter
-    (``x``; default the first parameter column; the point number when nothing is swept).
-    ``flutter``: the DataFrame of :func:`wakesweep.load_flutter` or a study directory."""
+def plot_flutter_map(flutter: "pd.DataFrame | PathLike", x: str | None = None,
+                     ax: AxesArg = None, color_by: str | None = None,
+                     out: PathLike | None = None) -> Figure:
+    """The flutter map, three panels against a swept parameter ``x`` (default the first
+    parameter column; the point number when nothing is swept), its own key and unit on the
+    axis:
+
+    1. the onset speed [m/s]: nonlinear free wake (error bars: the bracket) and linear p-k
+       flutter speed, the linear divergence speed (dotted), and the points whose onset is a
+       static divergence;
+    2. the ratio nonlinear / linear − 1 [%] with the bracket as error bar (the two speeds agree
+       to a fraction of a percent, which panel 1 cannot show);
+    3. the flutter frequency [Hz], nonlinear and linear.
+
+    ``flutter``: the DataFrame of :func:`wakesweep.load_flutter` or a study directory. ``ax``:
+    three axes to draw on. ``color_by``: another parameter column; one series per value of it
+    (a map over two parameters)."""
     from .study import load_flutter
 
     df = _study_frame(flutter, load_flutter)
     if df is None or len(df) == 0:
         raise LookupError("no flutter boundary in this study (no group 'flutter')")
     if x is None:
-        cols = flutter_parameter_columns(df)
+        cols = [c for c in flutter_parameter_columns(df) if c != color_by]
         x = cols[0] if cols else None
-    xs = np.asarray(df[x], dtype=float) if x is not None else np.arange(len(df), dtype=float)
-    order = np.argsort(xs, kind="stable")
-    xs = xs[order]
-    fig = Figure(figsize=(7.0, 6.0), layout="constrained")
-    axes = fig.subplots(2, 1, sharex=True)
-    for ax, base, ylabel in ((axes[0], "flutter_speed", "flutter speed u_F [m/s]"),
-                             (axes[1], "flutter_frequency_hz", "flutter frequency f_F [Hz]")):
-        if base in df.columns:
-            y = np.asarray(df[base], dtype=float)[order]
-            err = _uncertainty(df, base)
-            ax.errorbar(xs, y, yerr=None if err is None else err[order], fmt="o-", ms=4,
-                        capsize=3, label="nonlinear free wake (bracket)")
-        lin = f"linear_{base}"
-        if lin in df.columns:
-            ax.plot(xs, np.asarray(df[lin], dtype=float)[order], "s--", ms=4, color="black",
-                    label="linear theory (Theodorsen aerodynamics)")
-        # Points whose onset is a static divergence (flutter_speed NaN there), and the linear
-        # divergence speed, on the speed panel.
-        if base == "flutter_speed" and "divergence_speed" in df.columns:
-            div = np.asarray(df["divergence_speed"], dtype=float)[order]
-            if np.isfinite(div).any():
-                err = _uncertainty(df, "divergence_speed")
-                ax.errorbar(xs, div, yerr=None if err is None else err[order], fmt="v",
-                            ms=6, capsize=3, color="tab:red",
-                            label="nonlinear free wake: divergence (bracket)")
-                if "linear_divergence_speed" in df.columns:
-                    ax.plot(xs, np.asarray(df["linear_divergence_speed"], dtype=float)[order],
-                            ":", color="tab:red", label="linear divergence speed")
-        ax.set_ylabel(ylabel)
-        ax.grid(True, alpha=0.3)
-        ax.legend(fontsize="small")
+    for col in [c for c in (x, color_by) if c is not None]:
+        if col not in df.columns:
+            raise KeyError(f"no column {col!r} in the flutter table; have: {list(df.columns)}")
+    fig, axes = _axes_list(ax, 3, (7.0, 8.0))
+    ax_speed, ax_ratio, ax_freq = axes
+    groups = [(None, np.ones(len(df), bool))]
+    if color_by is not None:
+        groups = [(v, (df[color_by] == v).to_numpy()) for v in sorted(df[color_by].unique())]
+
+    def arr(name: str, sel: np.ndarray) -> np.ndarray | None:
+        return np.asarray(df[name], dtype=float)[sel] if name in df.columns else None
+
+    for g, (value, sel) in enumerate(groups):
+        xs = (np.asarray(df[x], dtype=float) if x is not None
+              else np.arange(len(df), dtype=float))[sel]
+        order = np.argsort(xs, kind="stable")
+        xs = xs[order]
+        color = f"C{g % 10}"
+        tag = "" if value is None else f" ({labels.param_text(color_by, value)})"
+
+        def pick(name: str) -> np.ndarray | None:
+            v = arr(name, sel)
+            return None if v is None else v[order]
+
+        def err(name: str) -> np.ndarray | None:
+            e = _uncertainty(df, name)
+            return None if e is None else e[sel][order]
+
+        u, ul = pick("flutter_speed"), pick("linear_flutter_speed")
+        if u is not None:
+            ax_speed.errorbar(xs, u, yerr=err("flutter_speed"), fmt="o-", ms=4, capsize=3,
+                              color=color, label="nonlinear free wake (bracket)" + tag)
+        if ul is not None:
+            ax_speed.plot(xs, ul, "s--", ms=4, color="black" if value is None else color,
+                          mfc="none", label="linear p-k flutter speed" + tag)
+        div = pick("divergence_speed")
+        if div is not None and np.isfinite(div).any():
+            ax_speed.errorbar(xs, div, yerr=err("divergence_speed"), fmt="v", ms=6, capsize=3,
+                              color="tab:red", label="nonlinear free wake: divergence" + tag)
+        dl = pick("linear_divergence_speed")
+        if dl is not None and np.isfinite(dl).any():
+            ax_speed.plot(xs, dl, ":", lw=1.6, color="tab:red",
+                          label="linear divergence speed" + tag)
+        if u is not None and ul is not None:
+            e = err("flutter_speed")
+            ax_ratio.errorbar(xs, 100.0 * (u / ul - 1.0),
+                              yerr=None if e is None else 100.0 * e / ul, fmt="o-", ms=4,
+                              capsize=3, color=color, label="flutter speed" + tag)
+        f, fl = pick("flutter_frequency_hz"), pick("linear_flutter_frequency_hz")
+        if f is not None:
+            ax_freq.errorbar(xs, f, yerr=err("flutter_frequency_hz"), fmt="o-", ms=4,
+                             capsize=3, color=color, label="nonlinear free wake" + tag)
+        if fl is not None:
+            ax_freq.plot(xs, fl, "s--", ms=4, color="black" if value is None else color,
+                         mfc="none", label="linear p-k" + tag)
+    ax_ratio.axhline(0.0, color="black", lw=0.8)
+    ax_speed.set_ylabel("onset speed [m/s]")
+    ax_ratio.set_ylabel("nonlinear / linear − 1 [%]")
+    ax_freq.set_ylabel("flutter frequency f_F [Hz]")
+    for a in axes:
+        a.grid(True, alpha=0.3)
+        if a.get_legend_handles_labels()[0]:
+            a.legend(fontsize="small")
     axes[-1].set_xlabel(labels.axis_label(str(x)) if x is not None else "boundary point")
-    fig.suptitle("Flutter boundary: nonlinear vs linear", fontsize="medium")
+    if ax is None:
+        fig.suptitle("Flutter boundary: nonlinear free wake against linear theory",
+                     fontsize="medium")
     return _finish(fig, out)
 
 
-def _study_column(df, col, units=None):
+def _study_column(df: "pd.DataFrame", col: str,
+                  units: Mapping[str, str] | None = None) -> tuple[np.ndarray, str]:
     """(values, axis label) of a study column; angles stored in rad are shown in degrees."""
     units = units if units is not None else df.attrs.get("units", {})
     values = np.asarray(df[col], dtype=float)
     unit = units.get(col)
+    sym = labels.column_symbol(str(col))
     if not unit:  # no units attribute (swept keys carry none): the key's own unit
-        return values, labels.axis_label(str(col))
+        guessed = labels.param_symbol_unit(str(col))[1]
+        return values, (f"{sym} [{guessed}]" if guessed else sym)
     if unit == "rad":
-        return np.degrees(values), f"{labels.param_symbol_unit(str(col))[0]} [deg]"
-    sym = labels.param_symbol_unit(str(col))[0]
+        return np.degrees(values), f"{sym} [deg]"
+    if unit == "rad/s":
+        return np.degrees(values), f"{sym} [deg/s]"
     return values, (f"{sym} [{unit}]" if unit not in ("", "1") else sym)
 
 
-def plot_scatter(study, x, y, color_by=None, out=None) -> Figure:
+def default_groups(df: "pd.DataFrame", x: str) -> list[str]:
+    """The columns whose combinations make separate series in a scatter against ``x``: the
+    study's other factors (attribute ``swept_keys``), and the motion type and equilibrium angle
+    when they vary (prescribed and aeroelastic cases, or different α_e, never pool)."""
+    declared = df.attrs.get("swept_keys", "")
+    keys = [k for k in (declared.split(",") if isinstance(declared, str) else []) if k]
+    keys += ["motion.type", "section.equilibrium.alpha_deg", "motion.free"]
+    out = []
+    for k in keys:
+        if k == x or k in out or k not in df.columns:
+            continue
+        if df[k].nunique(dropna=True) > 1:
+            out.append(k)
+    return out
+
+
+def plot_scatter(study: "pd.DataFrame | PathLike", x: str, y: str | Sequence[str],
+                 color_by: str | None = None, group_by: str | Sequence[str] | None = None,
+                 ax: AxesArg = None, out: PathLike | None = None) -> Figure:
     """A parameter-metric scatter of any sweep: column(s) ``y`` against column ``x`` of the
     study index, one point per case (completed o, diverged x; failed and interrupted cases left
-    out), or coloured by the column ``color_by``. ``y`` may be a list: one panel each.
-    Units come from the index (angles in rad are drawn in degrees)."""
+    out). Points are grouped into one series per combination of ``group_by`` (default
+    :func:`default_groups`: the study's other factors, motion type, α_e; ``[]`` pools them),
+    joined by a line in x, legend by their values; or coloured by the numeric column
+    ``color_by`` (colour bar). ``y`` may be a list: one panel each (``ax``: as many axes).
+    Axis labels name the quantity and its unit (angles in rad drawn in degrees)."""
     from .study import load_study
 
     df = _study_frame(study, load_study)
     ys = [y] if isinstance(y, str) else list(y)
-    for col in [x] + ys + ([color_by] if color_by else []):
+    groups = (default_groups(df, x) if group_by is None else
+              [group_by] if isinstance(group_by, str) else list(group_by))
+    if color_by is not None:
+        groups = []
+    for col in [x] + ys + ([color_by] if color_by else []) + groups:
         if col not in df.columns:
             raise KeyError(f"no column {col!r} in the study index; have: {list(df.columns)}")
     units = dict(df.attrs.get("units", {}))
     status = df["status"].astype(str) if "status" in df.columns else None
-    ncols = 1 if len(ys) == 1 else (2 if len(ys) <= 4 else 3)
-    nrows = -(-len(ys) // ncols)
-    fig = Figure(figsize=(3.6 * ncols + 2.2 * (ncols == 1), 3.0 * nrows + 1.2 * (nrows == 1)),
-                 layout="constrained")
-    axes = fig.subplots(nrows, ncols, squeeze=False).ravel()
+    keep = (status.isin(["completed", "diverged"]).to_numpy() if status is not None
+            else np.ones(len(df), bool))
+    if ax is None:
+        ncols = 1 if len(ys) == 1 else (2 if len(ys) <= 4 else 3)
+        nrows = -(-len(ys) // ncols)
+        fig = Figure(figsize=(3.6 * ncols + 2.2 * (ncols == 1) + 1.5 * bool(groups),
+                              3.0 * nrows + 1.2 * (nrows == 1)), layout="constrained")
+        axes = list(fig.subplots(nrows, ncols, squeeze=False).ravel())
+    else:
+        axes = [ax] if isinstance(ax, Axes) else list(ax)
+        if len(axes) < len(ys):
+            raise ValueError(f"ax: {len(ys)} panels, got {len(axes)} axes")
+        fig = axes[0].figure
     xs, xlabel = _study_column(df, x, units)
-    for ax, col in zip(axes, ys):
+    if groups:
+        combos = df[groups].astype(str).agg("\x1f".join, axis=1).to_numpy()
+        order = list(dict.fromkeys(combos))
+    else:
+        combos, order = np.array([""] * len(df)), [""]
+    for panel, col in zip(axes, ys):
         yv, ylabel = _study_column(df, col, units)
         if color_by is not None:
-            keep = (status.isin(["completed", "diverged"]).to_numpy() if status is not None
-                    else np.ones(len(df), bool))
             cv, clabel = _study_column(df, color_by, units)
-            sc = ax.scatter(xs[keep], yv[keep], c=cv[keep], cmap="viridis", s=22)
-            fig.colorbar(sc, ax=ax).set_label(clabel)
-        elif status is not None:
-            for st, marker in (("completed", "o"), ("diverged", "x")):
-                sel = (status == st).to_numpy()
-                if sel.any():
-                    ax.scatter(xs[sel], yv[sel], marker=marker, s=22, label=f"{st} ({sel.sum()})")
-            if ax is axes[0]:
-                ax.legend(fontsize="small")
+            sc = panel.scatter(xs[keep], yv[keep], c=cv[keep], cmap="viridis", s=22)
+            _colorbar(fig, panel, sc, clabel)
         else:
-            ax.scatter(xs, yv, s=22)
-        ax.set_xlabel(xlabel)
-        ax.set_ylabel(ylabel)
-        ax.grid(True, alpha=0.3)
-    for ax in axes[len(ys):]:
-        ax.set_visible(False)
+            for g, combo in enumerate(order):
+                in_group = (combos == combo) & keep
+                if not in_group.any():
+                    continue
+                first = np.flatnonzero(combos == combo)[0]
+                name = ", ".join(labels.param_text(k, df[k].iloc[first]) for k in groups)
+                color = f"C{g % 10}"
+                idx = np.flatnonzero(in_group)
+                idx = idx[np.argsort(xs[idx], kind="stable")]
+                if len(order) > 1 and len(idx) > 1:
+                    panel.plot(xs[idx], yv[idx], "-", lw=0.8, color=color, alpha=0.5)
+                for st, marker in (("completed", "o"), ("diverged", "x")):
+                    sel = in_group & ((status == st).to_numpy() if status is not None
+                                      else st == "completed")
+                    if sel.any():
+                        label = f"{name}: {st} ({sel.sum()})" if name else f"{st} ({sel.sum()})"
+                        panel.scatter(xs[sel], yv[sel], marker=marker, s=22, color=color,
+                                      label=label)
+            if panel is axes[0] and panel.get_legend_handles_labels()[0]:
+                if groups:
+                    panel.legend(fontsize="x-small", loc="upper left", bbox_to_anchor=(1.01, 1))
+                else:
+                    panel.legend(fontsize="small")
+        panel.set_xlabel(xlabel)
+        panel.set_ylabel(ylabel)
+        panel.grid(True, alpha=0.3)
+    for panel in axes[len(ys):]:
+        panel.set_visible(False)
     return _finish(fig, out)

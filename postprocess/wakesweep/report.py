@@ -2,8 +2,12 @@
 
 from __future__ import annotations
 
+import html
+import os
 import re
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 import h5py
 import numpy as np
@@ -27,11 +31,14 @@ _BOOKKEEPING = {"index", "case", "id", "case_id", "hash", "case_hash", "status",
                 "wall_time", "wall_time_s", "steps", "rank", "worker"}
 
 
+Log = Callable[..., Any]
+
+
 def _slug(text: str) -> str:
     return re.sub(r"[^A-Za-z0-9._-]+", "_", text).strip("_")[:60] or "case"
 
 
-def is_sudden_start(params) -> bool:
+def is_sudden_start(params: Mapping[str, Any]) -> bool:
     """A prescribed motion at a constant, non-zero angle: the Wagner problem (Fig. 3)."""
     return (params.get("motion.type") == "prescribed"
             and not params.get("motion.pitch.amplitude_deg")
@@ -39,11 +46,11 @@ def is_sudden_start(params) -> bool:
             and bool(params.get("motion.initial.alpha_deg")))
 
 
-def _free_dofs(params) -> str:
+def _free_dofs(params: Mapping[str, Any]) -> str:
     return str(params.get("motion.free") or "")
 
 
-def _scenario_name(params) -> str:
+def _scenario_name(params: Mapping[str, Any]) -> str:
     parts = ["pitch" if "alpha" in _free_dofs(params) else "no_pitch"]
     for key, name in (("motion.initial.Hx_dot", "Hx_dot"), ("motion.initial.Hz_dot", "Hz_dot"),
                       ("motion.initial.alpha_dot_deg", "alpha_dot")):
@@ -54,7 +61,7 @@ def _scenario_name(params) -> str:
     return "_".join(parts)
 
 
-def _wake_preference(params):
+def _wake_preference(params: Mapping[str, Any]) -> tuple[float, float, float]:
     """Sort key of the case whose wake a scenario shows: the largest α0 (the strongest starting
     vortex, paper Fig. 6 at α0 = 10°), then the lowest u∞, then the shortest run (a case
     written for its wake figure ends at the figure's time)."""
@@ -66,7 +73,7 @@ def _wake_preference(params):
             num("solver.t_end", 0.0))
 
 
-def _subsample(items, n):
+def _subsample(items: Sequence[Any], n: int) -> list[Any]:
     if len(items) <= n:
         return list(items)
     idx = np.unique(np.round(np.linspace(0, len(items) - 1, n)).astype(int))
@@ -76,7 +83,7 @@ def _subsample(items, n):
 _PARAM_PREFIXES = ("section.", "flow.", "motion.", "solver.", "output.")
 
 
-def _metric_columns(df, swept):
+def _metric_columns(df: Any, swept: Sequence[str]) -> list[str]:
     """Numeric per-case results of the index (not bookkeeping, not parameters), that vary."""
     metrics = []
     for col in df.columns:
@@ -93,7 +100,7 @@ def _metric_columns(df, swept):
     return metrics
 
 
-def swept_columns(df) -> list:
+def swept_columns(df: Any) -> list[str]:
     """Numeric index columns that are case parameters swept over the study: the index's
     `swept_keys` attribute when it has one, else the dotted parameter columns; an axis has 3 or
     more distinct values, or 2 taken equally often (as a grid or zip makes them): a key that a
@@ -113,7 +120,8 @@ def swept_columns(df) -> list:
     return [k for k in candidates if is_axis(k)]
 
 
-def write_report(directory, out_dir=None, log=print) -> list:
+def write_report(directory: str | os.PathLike[str], out_dir: str | os.PathLike[str] | None = None,
+                 log: Log = print, xdmf: bool = True, animation: bool = True) -> list[Path]:
     """Write the standard figures of a study into DIR/figures/ (or ``out_dir``); returns the
     list of files written. What applies is drawn:
 
@@ -124,7 +132,15 @@ def write_report(directory, out_dir=None, log=print) -> list:
       largest α0, then lowest u∞, then shortest run (Figs. 6, 8, 9);
     - ``flutter_map.png``: the flutter boundary, nonlinear vs linear, when the study has one;
     - ``scatter_<parameter>.png``: the per-case metrics of the index (steady and peak values,
-      damping, frequencies, ...) against each sweep axis (see swept_columns).
+      damping, frequencies, ...) against each sweep axis (see swept_columns), one series per
+      combination of the study's other factors;
+    - ``wake_<case>.gif``: the wake animation of the first of those cases (``animation``);
+    - ``xdmf/<id>.xmf``: a ParaView/VisIt sidecar of every case file with wake snapshots
+      (``xdmf``; they read ``DIR/cases/<id>.h5`` by relative path);
+    - ``index.html``: one self-contained page: the case statuses, the summary table, every
+      figure (relative links), the flutter table, the sidecars; and ``index.md``.
+
+    Returns the figures written (PNG and GIF).
     """
     directory = Path(directory)
     out_dir = Path(out_dir) if out_dir is not None else directory / "figures"
@@ -190,6 +206,17 @@ def write_report(directory, out_dir=None, log=print) -> list:
     for p in wake_cases[:MAX_WAKE_FIGURES]:
         if len(wake_times(p)):
             save(plots.plot_wake, f"wake_{_slug(Path(p).stem)}.png", p)
+    animated = [p for p in wake_cases if len(wake_times(p)) > 1][:1]
+    if animation and animated:
+        from .animate import animate_wake
+
+        name = f"wake_{_slug(Path(animated[0]).stem)}.gif"
+        try:
+            animate_wake(animated[0], out_dir / name, max_frames=60)
+            written.append(out_dir / name)
+            log(f"wrote {out_dir / name}")
+        except (LookupError, ValueError, OSError) as err:
+            log(f"skipped {name}: {err}")
 
     # The flutter boundary.
     flutter = load_flutter(directory)
@@ -202,11 +229,24 @@ def write_report(directory, out_dir=None, log=print) -> list:
     if metrics:
         for param in swept[:MAX_SCATTER_FIGURES]:
             save(plots.plot_scatter, f"scatter_{_slug(param)}.png", df, param, metrics)
+    sidecars: list[Path] = []
+    if xdmf:
+        from .paraview import write_xdmf
+
+        for p in good:
+            try:
+                sidecars.append(write_xdmf(p, out_dir / "xdmf" / f"{Path(p).stem}.xmf"))
+            except (LookupError, ValueError, OSError):
+                continue  # no snapshot with vortices
+        if sidecars:
+            log(f"wrote {len(sidecars)} XDMF sidecars in {out_dir / 'xdmf'}")
     _write_index(out_dir, written)
+    _write_html(out_dir, directory, df, flutter, written, sidecars)
+    log(f"wrote {out_dir / 'index.html'}")
     return written
 
 
-def _pick_metrics(metrics):
+def _pick_metrics(metrics: Sequence[str]) -> list[str]:
     """The index metrics in the order they are worth a panel: steady values, peaks, damping,
     frequencies, linear theory, then the rest; lag (Hx) metrics after plunge and pitch ones,
     since lag barely moves unless excited (paper Sec. V.C)."""
@@ -222,7 +262,83 @@ def _pick_metrics(metrics):
     return sorted(metrics, key=score)
 
 
-def _write_index(out_dir: Path, written):
-    lines = ["# wakesweep report", ""]
+def _write_index(out_dir: Path, written: Sequence[Path]) -> None:
+    lines = ["# wakesweep report", "", "The same page as HTML: [index.html](index.html).", ""]
     lines += [f"![{p.stem}]({p.name})" for p in written]
     (out_dir / "index.md").write_text("\n".join(lines) + "\n")
+
+
+MAX_TABLE_ROWS = 2000
+
+
+def _cell(value: Any) -> str:
+    if isinstance(value, (float, np.floating)):
+        return "" if not np.isfinite(value) else f"{float(value):.6g}"
+    return html.escape(str(value))
+
+
+def _table(df: Any, units: Mapping[str, str], caption: str, max_rows: int) -> str:
+    head = "".join(f"<th>{html.escape(str(c))}"
+                   + (f"<br><small>[{html.escape(units[c])}]</small>" if units.get(c) else "")
+                   + "</th>" for c in df.columns)
+    rows = []
+    for _, row in df.head(max_rows).iterrows():
+        cls = f' class="{html.escape(str(row["status"]))}"' if "status" in df.columns else ""
+        rows.append(f"<tr{cls}>" + "".join(f"<td>{_cell(v)}</td>" for v in row) + "</tr>")
+    more = (f"<p>{len(df) - max_rows} more rows in summary.csv.</p>"
+            if len(df) > max_rows else "")
+    return (f"<table><caption>{html.escape(caption)}</caption><thead><tr>{head}</tr></thead>"
+            f"<tbody>{''.join(rows)}</tbody></table>{more}")
+
+
+def _write_html(out_dir: Path, directory: Path, df: Any, flutter: Any,
+                written: Sequence[Path], sidecars: Sequence[Path]) -> Path:
+    """DIR/figures/index.html: self-contained (inline style, figures by relative links)."""
+    title = str(df.attrs.get("study") or directory.name)
+    parts = [f"<h1>wakesweep study {html.escape(title)}</h1>"]
+    meta = [(k, df.attrs.get(k)) for k in ("description", "study_file", "wakesweep_build",
+                                           "history", "source") if df.attrs.get(k)]
+    if meta:
+        parts.append("<dl>" + "".join(f"<dt>{html.escape(k)}</dt><dd>{html.escape(str(v))}</dd>"
+                                      for k, v in meta) + "</dl>")
+    if "status" in df.columns:
+        counts = df["status"].astype(str).value_counts()
+        parts.append("<h2>Statuses</h2><table id=\"statuses\"><tr><th>status</th><th>cases"
+                     "</th></tr>" + "".join(f"<tr class=\"{html.escape(k)}\"><td>{html.escape(k)}"
+                                             f"</td><td>{int(v)}</td></tr>"
+                                             for k, v in counts.items())
+                     + f"<tr><td>total</td><td>{len(df)}</td></tr></table>")
+    parts.append("<h2>Figures</h2>")
+    for p in written:
+        rel = os.path.relpath(p, out_dir)
+        parts.append(f"<figure><a href=\"{html.escape(rel)}\"><img src=\"{html.escape(rel)}\" "
+                     f"alt=\"{html.escape(p.stem)}\"></a><figcaption>{html.escape(p.name)}"
+                     "</figcaption></figure>")
+    if flutter is not None and len(flutter):
+        parts.append("<h2>Flutter boundary</h2>")
+        parts.append(_table(flutter, flutter.attrs.get("units", {}),
+                            "group flutter of study.h5 (one row per point)", MAX_TABLE_ROWS))
+    parts.append("<h2>Summary</h2>")
+    parts.append(_table(df, df.attrs.get("units", {}), "the study index (summary.csv), one "
+                        "row per case", MAX_TABLE_ROWS))
+    if sidecars:
+        parts.append("<h2>ParaView</h2><p>XDMF sidecars of the case files (File &gt; Open, "
+                     "<em>Xdmf3 Reader</em>): the wake snapshots as points with "
+                     "<code>gamma</code>, and the plate.</p><ul>"
+                     + "".join(f"<li><a href=\"{html.escape(os.path.relpath(p, out_dir))}\">"
+                               f"{html.escape(p.name)}</a></li>" for p in sidecars) + "</ul>")
+    style = ("body{font-family:sans-serif;margin:1.5em;max-width:110em}"
+             "table{border-collapse:collapse;font-size:small;margin:0.5em 0}"
+             "td,th{border:1px solid #ccc;padding:2px 6px;text-align:right}"
+             "caption{text-align:left;font-style:italic}"
+             "tr.failed td{background:#fdd}tr.diverged td{background:#ffe9c6}"
+             "tr.interrupted td{background:#eee}"
+             "figure{display:inline-block;margin:0.5em}img{max-width:48em;border:1px solid #ddd}")
+    page = ("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
+            f"<title>wakesweep: {html.escape(title)}</title><style>{style}</style></head>"
+            "<body>\n" + "\n".join(parts) + "\n</body></html>\n")
+    out = out_dir / "index.html"
+    part = out.with_name("index.html.part")
+    part.write_text(page, encoding="utf-8")
+    part.replace(out)
+    return out
