@@ -15,19 +15,24 @@ Both carry
 from __future__ import annotations
 
 import os
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any, Union
 
 import h5py
 import numpy as np
 
 from . import _h5
 
-_XR_STATE = {}
+PathLike = Union[str, "os.PathLike[str]"]
+# A case file path, or what load_case returned for one.
+CaseLike = Union[PathLike, Any]
+
+_XR_STATE: dict[str, Any] = {}
 
 
-def _xarray():
+def _xarray() -> Any:
     """The xarray module (imported on first use, it is slow to import) or None; registers the
     ``Dataset.params`` accessor the first time."""
     if "module" not in _XR_STATE:
@@ -62,22 +67,22 @@ def _xarray_enabled(backend: str) -> bool:
 class Params(Mapping):
     """Read-only mapping of the case parameters (dotted YAML keys -> values)."""
 
-    def __init__(self, values: dict):
+    def __init__(self, values: dict[str, Any]) -> None:
         self._values = dict(values)
 
-    def __getitem__(self, key):
+    def __getitem__(self, key: str) -> Any:
         return self._values[key]
 
-    def __iter__(self):
+    def __iter__(self) -> Iterator[str]:
         return iter(self._values)
 
-    def __len__(self):
+    def __len__(self) -> int:
         return len(self._values)
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return f"Params({self._values!r})"
 
-    def group(self, prefix: str) -> dict:
+    def group(self, prefix: str) -> dict[str, Any]:
         """The parameters under ``prefix.`` with the prefix removed, e.g. group("flow")."""
         p = prefix.rstrip(".") + "."
         return {k[len(p):]: v for k, v in self._values.items() if k.startswith(p)}
@@ -90,7 +95,8 @@ class CaseData(dict):
     ``units``/``long_name`` of each variable, ``path`` the file it came from.
     """
 
-    def __init__(self, data, attrs, params, var_attrs, path):
+    def __init__(self, data: dict[str, np.ndarray], attrs: dict[str, Any], params: Params,
+                 var_attrs: dict[str, dict[str, Any]], path: str) -> None:
         super().__init__(data)
         self.attrs = attrs
         self.params = params
@@ -98,16 +104,16 @@ class CaseData(dict):
         self.path = path
 
     @property
-    def sizes(self):
+    def sizes(self) -> dict[str, int]:
         return {"time": len(self["time"]) if "time" in self else 0}
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         names = ", ".join(k for k in self if k != "time")
         return (f"<CaseData {self.path} status={self.attrs.get('status')!r} "
                 f"time={self.sizes['time']} vars=[{names}]>")
 
 
-def read_params(path) -> Params:
+def read_params(path: PathLike) -> Params:
     """The ``parameters`` group of a case file as a :class:`Params` mapping."""
     with _open(path) as f:
         return _params_of(f)
@@ -120,7 +126,7 @@ def _params_of(f) -> Params:
     return Params({k: _h5.parameter_value(grp.attrs[k]) for k in grp.attrs.keys()})
 
 
-def _open(path):
+def _open(path: PathLike) -> h5py.File:
     path = Path(path)
     if not path.exists():
         raise FileNotFoundError(f"no such case file: {path}")
@@ -130,7 +136,7 @@ def _open(path):
         raise CaseFileError(f"{path}: not a readable HDF5 file ({err})") from err
 
 
-def _read_histories(f, path):
+def _read_histories(f: h5py.File, path: PathLike) -> Any:
     """(columns, variable attributes) of the variables on dimension `time` of the root."""
     if "status" not in f.attrs:
         raise CaseFileError(f"{path}: no 'status' attribute; not a wakesweep case file")
@@ -148,7 +154,7 @@ def _read_histories(f, path):
     return data, var_attrs
 
 
-def load_case(path, backend: str = "auto"):
+def load_case(path: PathLike, backend: str = "auto") -> Any:
     """The time histories of one case file.
 
     Returns an ``xarray.Dataset`` (coordinate ``time`` [s]; variables ``Hx``, ``Hz`` [m],
@@ -176,7 +182,7 @@ def load_case(path, backend: str = "auto"):
     return ds
 
 
-def _register_accessor(xarray):
+def _register_accessor(xarray: Any) -> None:
     import warnings
 
     class _ParamsAccessor(Params):
@@ -196,7 +202,7 @@ def _register_accessor(xarray):
         xarray.register_dataset_accessor("params")(_ParamsAccessor)
 
 
-def case_path(case_or_path) -> str:
+def case_path(case_or_path: CaseLike) -> str:
     """The file behind a loaded case (CaseData or Dataset) or a path itself."""
     if isinstance(case_or_path, (str, os.PathLike)):
         return str(case_or_path)
@@ -208,19 +214,19 @@ def case_path(case_or_path) -> str:
     return str(path)
 
 
-def case_params(case_or_path) -> Params:
+def case_params(case_or_path: CaseLike) -> Params:
     """The parameters of a loaded case or of a case file."""
     if isinstance(case_or_path, (str, os.PathLike)):
         return read_params(case_or_path)
     return Params(dict(case_or_path.params))
 
 
-def column(case, name) -> np.ndarray:
+def column(case: Any, name: str) -> np.ndarray:
     """One history of a loaded case as a numpy array (works for Dataset and CaseData)."""
     return np.asarray(case[name])
 
 
-def units(case, name) -> str:
+def units(case: Any, name: str) -> str:
     """The ``units`` attribute of a history variable ('' when absent)."""
     if isinstance(case, CaseData):
         return str(case.var_attrs.get(name, {}).get("units", ""))
@@ -250,13 +256,13 @@ class WakeSnapshot:
     path: str = ""
     times: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)
 
-    def __iter__(self):
+    def __iter__(self) -> Iterator[Any]:
         return iter((self.x, self.z, self.gamma, self.time))
 
-    def __len__(self):
+    def __len__(self) -> int:
         return len(self.x)
 
-    def plate(self):
+    def plate(self) -> tuple[tuple[float, float], tuple[float, float]]:
         """((x_LE, z_LE), (x_TE, z_TE)) [m]: edges H -/+ (l/2) e^{-i alpha} (paper Eqs. 11-14,
         alpha nose up positive, so the leading edge rises for alpha > 0)."""
         dx = 0.5 * self.chord * np.cos(self.alpha)
@@ -264,7 +270,7 @@ class WakeSnapshot:
         return (self.Hx - dx, self.Hz - dz), (self.Hx + dx, self.Hz + dz)
 
 
-def wake_times(case_or_path) -> np.ndarray:
+def wake_times(case_or_path: CaseLike) -> np.ndarray:
     """The times [s] of the stored wake snapshots."""
     with _open(case_path(case_or_path)) as f:
         if "wake" not in f or "time" not in f["wake"]:
@@ -272,7 +278,7 @@ def wake_times(case_or_path) -> np.ndarray:
         return np.asarray(f["wake/time"][()], dtype=float)
 
 
-def wake_snapshot(case_or_path, t=None) -> WakeSnapshot:
+def wake_snapshot(case_or_path: CaseLike, t: float | None = None) -> WakeSnapshot:
     """The wake snapshot whose time is nearest ``t`` [s] (the last one when ``t`` is None).
 
     Reads the CF contiguous ragged array of group ``wake``: snapshot ``j`` is the run

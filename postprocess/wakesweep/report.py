@@ -279,7 +279,8 @@ def _cell(value: Any) -> str:
 
 def _table(df: Any, units: Mapping[str, str], caption: str, max_rows: int) -> str:
     head = "".join(f"<th>{html.escape(str(c))}"
-                   + (f"<br><small>[{html.escape(units[c])}]</small>" if units.get(c) else "")
+                   + (f"<br><small>[{html.escape(units[c])}]</small>"
+                      if units.get(c) not in (None, "", "1") else "")
                    + "</th>" for c in df.columns)
     rows = []
     for _, row in df.head(max_rows).iterrows():

@@ -8,7 +8,9 @@ on dimension ``point``) and the same index as ``DIR/summary.csv``.
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
+from typing import Union
 
 import h5py
 import numpy as np
@@ -17,11 +19,14 @@ import pandas as pd
 from . import _h5
 
 
+PathLike = Union[str, "os.PathLike[str]"]
+
+
 class StudyError(LookupError):
     """The directory holds no study index that can be read."""
 
 
-def _study_dir(path) -> Path:
+def _study_dir(path: PathLike) -> Path:
     path = Path(path)
     if path.is_file() and path.suffix in (".h5", ".nc", ".csv"):
         return path.parent
@@ -86,7 +91,7 @@ def _frame_from_cases(directory: Path) -> pd.DataFrame:
     return df
 
 
-def load_study(directory) -> pd.DataFrame:
+def load_study(directory: PathLike) -> pd.DataFrame:
     """The study index as a DataFrame, one row per case (dimension ``case`` of DIR/study.h5).
 
     Falls back to DIR/summary.csv, then to an index rebuilt from DIR/cases/*.h5. Text columns
@@ -121,7 +126,7 @@ def load_study(directory) -> pd.DataFrame:
     return df
 
 
-def load_flutter(directory):
+def load_flutter(directory: PathLike) -> pd.DataFrame | None:
     """The flutter boundary of a study (group ``flutter`` of DIR/study.h5, one row per point
     on dimension ``point``): the other swept parameters, ``flutter_speed`` [m/s] and
     ``flutter_frequency_hz`` [Hz] from the nonlinear runs with their bracket uncertainty,
@@ -138,7 +143,7 @@ def load_flutter(directory):
     return df
 
 
-def case_files(directory, df=None) -> list:
+def case_files(directory: PathLike, df: pd.DataFrame | None = None) -> list[str]:
     """Paths of the case files of a study, in index order (DIR/cases/<id>.h5; rows whose file
     is missing are left out)."""
     d = _study_dir(directory)

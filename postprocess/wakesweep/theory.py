@@ -9,11 +9,12 @@ the Y integral split as in DLMF 10.9.7), 9.6.19, 9.6.24 / DLMF 10.32.3, 10.32.9)
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(96)
 
 
-def bessel_i(n: int, x) -> np.ndarray:
+def bessel_i(n: int, x: ArrayLike) -> np.ndarray:
     """Modified Bessel I_n(x), integer n, real 0 <= x <= ~700:
     I_n(x) = (1/pi) int_0^pi exp(x cos t) cos(n t) dt (A&S 9.6.19). The integrand is even and
     2 pi-periodic, so the trapezoidal rule on [0, pi] converges exponentially."""
@@ -26,7 +27,7 @@ def bessel_i(n: int, x) -> np.ndarray:
     return vals @ w / np.pi
 
 
-def bessel_k(n: int, x) -> np.ndarray:
+def bessel_k(n: int, x: ArrayLike) -> np.ndarray:
     """Modified Bessel K_n(x), integer n, real x > 0:
     K_n(x) = int_0^inf exp(-x cosh t) cosh(n t) dt (A&S 9.6.24). Even, analytic in the strip
     |Im t| < pi/2 and decaying double-exponentially: the trapezoidal rule with step h has an
@@ -42,7 +43,7 @@ def bessel_k(n: int, x) -> np.ndarray:
     return vals @ w
 
 
-def bessel_j(n: int, x) -> np.ndarray:
+def bessel_j(n: int, x: ArrayLike) -> np.ndarray:
     """Bessel J_n(x), integer n, real x: (1/2pi) int_0^2pi cos(n t - x sin t) dt (A&S 9.1.21),
     trapezoidal rule over the full period (exponential convergence)."""
     x = np.asarray(x, dtype=float)
@@ -51,7 +52,7 @@ def bessel_j(n: int, x) -> np.ndarray:
     return np.cos(n * t - np.multiply.outer(x, np.sin(t))).mean(axis=-1)
 
 
-def bessel_y(n: int, x) -> np.ndarray:
+def bessel_y(n: int, x: ArrayLike) -> np.ndarray:
     """Bessel Y_n(x), integer n, real x > 0 (DLMF 10.9.7):
     Y_n(x) = (1/pi) int_0^pi sin(x sin t - n t) dt
              - (1/pi) int_0^inf (e^{n t} + (-1)^n e^{-n t}) exp(-x sinh t) dt,
@@ -76,7 +77,7 @@ def bessel_y(n: int, x) -> np.ndarray:
     return out.reshape(np.shape(np.asarray(x))) if np.ndim(x) else out[0]
 
 
-def theodorsen(k) -> np.ndarray:
+def theodorsen(k: ArrayLike) -> np.ndarray:
     """Theodorsen's function C(k) = F + iG = H1(2)(k) / (H1(2)(k) + i H0(2)(k)), k = omega b/U
     (b the semichord), H(2)_n = J_n - i Y_n; equal to K1(ik) / (K0(ik) + K1(ik))."""
     k = np.atleast_1d(np.asarray(k, dtype=float))
@@ -86,7 +87,7 @@ def theodorsen(k) -> np.ndarray:
     return c if np.ndim(k) and c.size > 1 else c.reshape(np.shape(k))
 
 
-def wagner_exact(s) -> np.ndarray:
+def wagner_exact(s: ArrayLike) -> np.ndarray:
     """The exact Wagner function phi(s), s = 2Ut/l the distance travelled in semichords.
 
     phi is the inverse Laplace transform of C(p)/p with C(p) = K1(p)/(K0(p) + K1(p))
@@ -112,7 +113,7 @@ def wagner_exact(s) -> np.ndarray:
     return 1.0 - kernel.sum(axis=-1)
 
 
-def wagner_jones(s) -> np.ndarray:
+def wagner_jones(s: ArrayLike) -> np.ndarray:
     """R. T. Jones' approximation phi(s) ~ 1 - 0.165 exp(-0.0455 s) - 0.335 exp(-0.3 s)."""
     s = np.asarray(s, dtype=float)
     return 1.0 - 0.165 * np.exp(-0.0455 * s) - 0.335 * np.exp(-0.3 * s)
