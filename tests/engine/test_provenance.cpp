@@ -1,11 +1,14 @@
 // Provenance and start-up checks of `wakesweep run`: --version and the attributes of every file
 // (CF Conventions/history, version, git commit, build), a resume that re-runs case files of
 // another build unless --accept-version, the refusal of N scheduler tasks that MPI does not
-// connect, and the CPU count behind the default -j (affinity mask, cgroup v1/v2 quotas).
+// connect, the CPU count behind the default -j (affinity mask, cgroup v1/v2 quotas), and the
+// calibration of `plan` (a timed probe, or the finished cases of a directory; flutter studies
+// by their evaluations).
 
 #include "wakesweep/io/case_writer.hpp"
 #include "wakesweep/io/hdf5.hpp"
 #include "wakesweep/io/provenance.hpp"
+#include "wakesweep/study/calibration.hpp"
 #include "wakesweep/study/resources.hpp"
 
 #include <catch2/catch.hpp>
@@ -275,4 +278,52 @@ TEST_CASE("the default -j of run follows the affinity mask (taskset)", "[cli][re
                 "taskset -c 0 ");
     REQUIRE(r.code == 0);
     CHECK(r.output.find("with 1 rank x 1 thread") != std::string::npos);
+}
+
+TEST_CASE("plan calibrates its estimate by a probe or by the finished cases",
+          "[cli][plan][calibration]") {
+    const fs::path dir = scratch("plan");
+    const fs::path study = write_study(dir);
+    const Result probe = run_cli("plan -q '" + study.string() + "' -j 2");
+    REQUIRE(probe.code == 0);
+    CHECK(probe.output.find("calibrated by a ") != std::string::npos);
+    CHECK(probe.output.find("x the reference model's time") != std::string::npos);
+    const Result plain = run_cli("plan -q '" + study.string() + "' -j 2 --no-probe");
+    CHECK(plain.output.find("not calibrated (--no-probe)") != std::string::npos);
+    CHECK(plain.output.find("6 cases, 180 time steps") != std::string::npos);
+
+    const fs::path out = dir / "out";
+    REQUIRE(run_cli("run '" + study.string() + "' -o '" + out.string() + "' -j 2").code == 0);
+    const Result done = run_cli("plan -q '" + study.string() + "' -o '" + out.string() + "'");
+    REQUIRE(done.code == 0);
+    CHECK(done.output.find("6 cases (6 finished, 0 to run)") != std::string::npos);
+    CHECK(done.output.find("calibrated on the 6 finished cases") != std::string::npos);
+    CHECK(done.output.find("expected cost 0.0 s on one core") != std::string::npos);
+
+    // the probe's arithmetic: a factor from the measured time of the shortened case
+    model::CaseSpec spec;
+    spec.solver.dt = 4e-3;
+    spec.solver.t_end = 4.0; // 1000 steps: longer than the probe's budget
+    const study::ProbeResult r = study::probe_speed(spec, 1, 1, 0.05);
+    CHECK(r.steps >= 50);
+    CHECK(r.steps < 1000);
+    CHECK(r.factor > 0.0);
+    CHECK(r.seconds > 0.0);
+}
+
+TEST_CASE("plan estimates a flutter study by its expected evaluations", "[cli][plan][flutter]") {
+    const Result r = run_cli("plan -q '" + std::string(WAKESWEEP_SOURCE_DIR) +
+                             "/tests/engine/data/flutter_flat.yaml' -j 2 --no-probe");
+    REQUIRE(r.code == 0);
+    // scan 3, then two rounds of two: 7 evaluations of each of the two points, in 3 rounds
+    CHECK(r.output.find("2 boundary points x about 7 evaluations (3 rounds; at most 12)") !=
+          std::string::npos);
+    study::FlutterSettings f;
+    f.scan = 3;
+    f.max_evaluations = 12;
+    CHECK(study::expected_flutter_evaluations(f) == 7);
+    CHECK(study::expected_flutter_rounds(f) == 3);
+    f.max_evaluations = 4;
+    CHECK(study::expected_flutter_evaluations(f) == 4);
+    CHECK(study::expected_flutter_rounds(f) == 2);
 }
