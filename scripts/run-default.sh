@@ -11,7 +11,8 @@ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release
 cmake --build "$build" -j "$(nproc)" --target wakesweep_cli
 "$build/wakesweep" run configs/default_study.yaml -o "$out" -j "$(nproc)"
 "$build/wakesweep" run configs/flutter_map.yaml -o "$out/flutter_map" -j "$(nproc)"
-export PYTHONPATH="$PWD/postprocess${PYTHONPATH:+:$PYTHONPATH}"
-/usr/bin/python3 -m wakesweep report "$out"
+# (from the repository root `python3 -m wakesweep` needs no PYTHONPATH: ./wakesweep is a shim)
+# The flutter map first, so that the report's index.html shows it with the rest.
 /usr/bin/python3 -m wakesweep plot flutter "$out/flutter_map" -o "$out/figures/flutter_map.png"
-echo "figures: $out/figures/"
+/usr/bin/python3 -m wakesweep report "$out"
+echo "figures: $out/figures/ (open $out/figures/index.html)"

@@ -189,15 +189,22 @@ def test_scatter_groups_by_the_study_factors():
                        "status": ["completed"] * 8})
     df.attrs["swept_keys"] = "flow.u_inf,section.equilibrium.alpha_deg"
     df.attrs["units"] = {"Hz_steady": "m"}
-    assert ws.default_groups(df, "flow.u_inf") == ["section.equilibrium.alpha_deg",
-                                                   "motion.type"]
+    assert ws.default_groups(df, "flow.u_inf") == ["motion.type",
+                                                   "section.equilibrium.alpha_deg"]
+    assert ws.default_groups(df, "flow.u_inf", max_groups=3) == ["motion.type"]
     fig = ws.plot_scatter(df, "flow.u_inf", "Hz_steady")
     ax = fig.axes[0]
     series = [c for c in ax.collections if isinstance(c, PathCollection)]
     assert len(series) == 4 and all(len(s.get_offsets()) == 2 for s in series)
-    labels = [t.get_text() for t in ax.get_legend().get_texts()]
-    assert "α_e = 2°, motion = prescribed: completed (2)" in labels
+    (legend,) = [lg for sub in fig.subfigs for lg in sub.legends]  # beside the panels
+    labels = [t.get_text() for t in legend.get_texts()]
+    assert "motion = prescribed, α_e = 2°: completed (2)" in labels
     assert ax.get_ylabel() == "H_z steady [m]"
+    # a list of explicit cases sets several keys at once: no series per case
+    many = pd.DataFrame({"flow.u_inf": np.arange(12.0), "solver.dt": np.arange(12.0),
+                         "Hz_steady": np.arange(12.0), "status": ["completed"] * 12})
+    many.attrs["swept_keys"] = "flow.u_inf,solver.dt"
+    assert ws.default_groups(many, "flow.u_inf") == []
 
 
 def test_every_plot_takes_ax_and_reuse_adds_no_colour_bar(sudden_start, aeroelastic_cases):

@@ -504,19 +504,29 @@ def _study_column(df: "pd.DataFrame", col: str,
     return values, (f"{sym} [{unit}]" if unit not in ("", "1") else sym)
 
 
-def default_groups(df: "pd.DataFrame", x: str) -> list[str]:
+MAX_GROUPS = 8
+
+
+def default_groups(df: "pd.DataFrame", x: str, max_groups: int = MAX_GROUPS) -> list[str]:
     """The columns whose combinations make separate series in a scatter against ``x``: the
-    study's other factors (attribute ``swept_keys``), and the motion type and equilibrium angle
-    when they vary (prescribed and aeroelastic cases, or different α_e, never pool)."""
+    motion type, the equilibrium angle and the free degrees of freedom first (prescribed and
+    aeroelastic cases, or different α_e, never pool), then the study's other swept keys
+    (attribute ``swept_keys``), each kept only when it splits the series further and the
+    series stay at most ``max_groups`` (a ``list`` of explicit cases sets many keys at once,
+    which would make a series per case)."""
     declared = df.attrs.get("swept_keys", "")
-    keys = [k for k in (declared.split(",") if isinstance(declared, str) else []) if k]
-    keys += ["motion.type", "section.equilibrium.alpha_deg", "motion.free"]
-    out = []
+    keys = ["motion.type", "section.equilibrium.alpha_deg", "motion.free"]
+    keys += [k for k in (declared.split(",") if isinstance(declared, str) else []) if k]
+    out: list[str] = []
+    groups = 1
     for k in keys:
-        if k == x or k in out or k not in df.columns:
+        if k == x or k in out or k not in df.columns or df[k].nunique(dropna=True) < 2:
             continue
-        if df[k].nunique(dropna=True) > 1:
-            out.append(k)
+        n = len(df[out + [k]].astype(str).drop_duplicates())
+        if n == groups or n > max_groups:
+            continue  # splits nothing further, or too finely
+        out.append(k)
+        groups = n
     return out
 
 
@@ -545,12 +555,17 @@ def plot_scatter(study: "pd.DataFrame | PathLike", x: str, y: str | Sequence[str
     status = df["status"].astype(str) if "status" in df.columns else None
     keep = (status.isin(["completed", "diverged"]).to_numpy() if status is not None
             else np.ones(len(df), bool))
+    legend_fig = None
     if ax is None:
         ncols = 1 if len(ys) == 1 else (2 if len(ys) <= 4 else 3)
         nrows = -(-len(ys) // ncols)
-        fig = Figure(figsize=(3.6 * ncols + 2.2 * (ncols == 1) + 1.5 * bool(groups),
-                              3.0 * nrows + 1.2 * (nrows == 1)), layout="constrained")
-        axes = list(fig.subplots(nrows, ncols, squeeze=False).ravel())
+        width = 3.6 * ncols + 2.2 * (ncols == 1)
+        fig = Figure(figsize=(width + 3.2 * bool(groups), 3.0 * nrows + 1.2 * (nrows == 1)),
+                     layout="constrained")
+        panels_fig = fig
+        if groups:  # the legend in a column of its own, beside the panels
+            panels_fig, legend_fig = fig.subfigures(1, 2, width_ratios=[width, 3.2])
+        axes = list(panels_fig.subplots(nrows, ncols, squeeze=False).ravel())
     else:
         axes = [ax] if isinstance(ax, Axes) else list(ax)
         if len(axes) < len(ys):
@@ -587,11 +602,14 @@ def plot_scatter(study: "pd.DataFrame | PathLike", x: str, y: str | Sequence[str
                         label = f"{name}: {st} ({sel.sum()})" if name else f"{st} ({sel.sum()})"
                         panel.scatter(xs[sel], yv[sel], marker=marker, s=22, color=color,
                                       label=label)
-            if panel is axes[0] and panel.get_legend_handles_labels()[0]:
-                if groups:
-                    panel.legend(fontsize="x-small", loc="upper left", bbox_to_anchor=(1.01, 1))
+            handles, names = panel.get_legend_handles_labels()
+            if panel is axes[0] and handles:
+                if legend_fig is not None:
+                    legend_fig.legend(handles, names, fontsize="x-small", loc="upper left",
+                                      title=", ".join(labels.column_symbol(k) for k in groups),
+                                      title_fontsize="small")
                 else:
-                    panel.legend(fontsize="small")
+                    panel.legend(fontsize="x-small" if groups else "small")
         panel.set_xlabel(xlabel)
         panel.set_ylabel(ylabel)
         panel.grid(True, alpha=0.3)

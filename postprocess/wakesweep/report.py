@@ -240,8 +240,14 @@ def write_report(directory: str | os.PathLike[str], out_dir: str | os.PathLike[s
                 continue  # no snapshot with vortices
         if sidecars:
             log(f"wrote {len(sidecars)} XDMF sidecars in {out_dir / 'xdmf'}")
-    _write_index(out_dir, written)
-    _write_html(out_dir, directory, df, flutter, written, sidecars)
+    # Figures put into the folder by other commands (e.g. `plot flutter` of another study)
+    # are shown too, after this report's own.
+    own = {p.name for p in written}
+    extra = sorted(p for p in out_dir.iterdir()
+                   if p.suffix in (".png", ".gif", ".svg") and p.name not in own
+                   and ".part" not in p.name)
+    _write_index(out_dir, list(written) + extra)
+    _write_html(out_dir, directory, df, flutter, list(written) + extra, sidecars)
     log(f"wrote {out_dir / 'index.html'}")
     return written
 

@@ -37,8 +37,8 @@ struct ColumnSpec {
 // Root datasets on dimension `time` (time is the coordinate variable). Order = HistorySample.
 constexpr ColumnSpec k_history_columns[] = {
     {"time", "s",
-     "simulation time at the end of the stored step; the loads are those of the state at "
-     "this time"},
+     "simulation time at the end of the stored step: the kinematics are the state at this "
+     "time, the loads the mean of the steps before and after it (docs/case-file.md)"},
     {"Hx", "m", "midchord position along x"},
     {"Hz", "m", "midchord position along z (up)"},
     {"alpha", "rad", "angle of attack, nose up positive"},
