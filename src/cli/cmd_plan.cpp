@@ -181,7 +181,13 @@ wakesweep::cli::CommandRunner add_plan(CLI::App& app) {
             }
         }
         const study::ThreadPlan plan = study::plan_threads(jobs, study.cases.size());
-        const Calibrated cal = calibrate(*args, study, cost, plan.pool, plan.kernel_threads);
+        // The probe runs as many copies at once as `run` would run cases (flutter: the
+        // evaluations of a round, `scan` per point).
+        const study::ThreadPlan probe_plan =
+            study.flutter ? study::plan_threads(jobs, study.cases.size() * study.flutter->scan)
+                          : plan;
+        const Calibrated cal =
+            calibrate(*args, study, cost, probe_plan.pool, probe_plan.kernel_threads);
         std::vector<double> left;
         for (std::size_t i = 0; i < cost.size(); ++i)
             if (!cal.done[i]) left.push_back(cost[i] * cal.factor);
