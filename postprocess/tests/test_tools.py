@@ -78,6 +78,9 @@ def test_open_study_one_dataset(study_dir):
     assert "time" not in du.dims
     np.testing.assert_array_equal(du.flow_u_inf.values, ds["flow.u_inf"].values)
     assert len(du.to_dataframe().query("flow_u_inf > 20")) == 2
+    df_u = ws.load_study(study_dir, underscore=True)
+    assert len(df_u.query("flow_u_inf > 20")) == 2 and df_u.attrs["swept_keys"]
+    assert len(df.query("`flow.u_inf` > 20")) == 2  # or backticks, as documented
 
 
 def test_open_study_without_a_shared_time_axis(study_dir, tmp_path):

@@ -91,14 +91,34 @@ def _frame_from_cases(directory: Path) -> pd.DataFrame:
     return df
 
 
-def load_study(directory: PathLike) -> pd.DataFrame:
+def _underscored(df: pd.DataFrame) -> pd.DataFrame:
+    """Dots of column names (and of the keys of attrs units/long_name) made underscores."""
+    out = df.rename(columns=lambda c: str(c).replace(".", "_"))
+    out.attrs = dict(df.attrs)
+    for key in ("units", "long_name"):
+        if isinstance(out.attrs.get(key), dict):
+            out.attrs[key] = {k.replace(".", "_"): v for k, v in out.attrs[key].items()}
+    return out
+
+
+def load_study(directory: PathLike, underscore: bool = False) -> pd.DataFrame:
     """The study index as a DataFrame, one row per case (dimension ``case`` of DIR/study.h5).
 
     Falls back to DIR/summary.csv, then to an index rebuilt from DIR/cases/*.h5. Text columns
     are Python str; ``df.attrs`` holds the index's root attributes, ``units`` and
     ``long_name`` (column -> text, from the variables' attributes) and ``source`` (the file
     read). ``directory`` may also be the study.h5 or summary.csv itself.
+
+    ``underscore=True`` renames the dotted parameter columns (``flow.u_inf`` -> ``flow_u_inf``)
+    for ``DataFrame.query`` and attribute access (otherwise quote them:
+    ``df.query("`flow.u_inf` > 10")``).
     """
+    df = _load_study(directory)
+    return _underscored(df) if underscore else df
+
+
+def _load_study(directory: PathLike) -> pd.DataFrame:
+    """The index of DIR, as read (see load_study)."""
     given = Path(directory)
     d = _study_dir(given)
     index = d / "study.h5"

@@ -112,9 +112,11 @@ int default_threads(int ranks_on_node) {
 }
 
 namespace {
-// Slurm's step size first (srun without --mpi=... still sets it), then the launchers' own.
-constexpr const char* k_task_variables[] = {"SLURM_STEP_NUM_TASKS", "OMPI_COMM_WORLD_SIZE",
-                                            "PMI_SIZE", "PMIX_SIZE", "MPI_LOCALNRANKS"};
+// A launcher's own world size first (under `mpirun` inside a Slurm job the ranks inherit the
+// step of mpirun's daemons, one task per node, which says nothing about the world), then
+// Slurm's step size (srun without --mpi=... sets only that).
+constexpr const char* k_task_variables[] = {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE",
+                                            "MPI_LOCALNRANKS", "SLURM_STEP_NUM_TASKS"};
 
 std::pair<int, std::string> task_count() {
     for (const char* name : k_task_variables)

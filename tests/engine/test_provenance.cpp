@@ -216,6 +216,15 @@ TEST_CASE("run refuses N scheduler tasks that MPI does not connect, before writi
     // One task (a job array's srun -n 1, or the batch script itself) runs.
     CHECK(run_cli(args, "SLURM_STEP_NUM_TASKS=1 SLURM_NTASKS=8 ").code == 0);
 
+    // A launcher's own world size wins over Slurm's step (mpirun -np 1 inside a 2-node job:
+    // the rank inherits the step of mpirun's daemons, one per node).
+    ::setenv("SLURM_STEP_NUM_TASKS", "2", 1);
+    CHECK(study::scheduler_task_count() == 2);
+    CHECK(study::scheduler_task_source() == "SLURM_STEP_NUM_TASKS=2");
+    ::setenv("OMPI_COMM_WORLD_SIZE", "1", 1);
+    CHECK(study::scheduler_task_count() == 1);
+    ::unsetenv("OMPI_COMM_WORLD_SIZE");
+    ::unsetenv("SLURM_STEP_NUM_TASKS");
     CHECK(study::check_task_world(0, "", 1, true).empty());
     CHECK(study::check_task_world(1, "x", 1, false).empty());
     CHECK(study::check_task_world(4, "x", 4, true).empty());

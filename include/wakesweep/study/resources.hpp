@@ -23,9 +23,9 @@ int affinity_cpus() noexcept;
 // node's CPUs shared out between the ranks; never more than the cgroup quota's share; >= 1.
 int default_threads(int ranks_on_node);
 
-// The tasks a scheduler started for this job step, from the environment: Slurm
-// SLURM_STEP_NUM_TASKS (set by srun; the batch script itself is one task), then the world
-// sizes announced by Open MPI, PMI and Hydra launchers. 0 when nothing says.
+// The tasks a launcher or scheduler started alongside this process, from the environment: the
+// world size announced by Open MPI, PMI or Hydra launchers, else Slurm's SLURM_STEP_NUM_TASKS
+// (set by srun; the batch script itself is one task). 0 when nothing says.
 int scheduler_task_count() noexcept;
 // Which variable said so, e.g. "SLURM_STEP_NUM_TASKS=4" (empty when none).
 std::string scheduler_task_source();
