@@ -4,7 +4,7 @@ set -euo pipefail
 pkgs=(build-essential cmake pkg-config libeigen3-dev libhdf5-dev hdf5-tools libyaml-cpp-dev
       libcli11-dev libfmt-dev catch2 libbenchmark-dev libopenmpi-dev openmpi-bin clang-format
       python3-h5py python3-numpy python3-matplotlib python3-pandas python3-pytest python3-xarray
-      python3-netcdf4 python3-h5netcdf parallel)
+      python3-netcdf4 python3-h5netcdf python3-pil parallel git)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
