@@ -122,7 +122,7 @@ void write_text(const fs::path& p, const std::string& text) {
 
 } // namespace
 
-TEST_CASE("--version names the program version and the git commit", "[cli][provenance]") {
+TEST_CASE("wakesweep --version names the program version and the git commit", "[cli][provenance]") {
     const Result r = run_cli("--version");
     REQUIRE(r.code == 0);
     CHECK(r.output.find("wakesweep " + io::program_version() + " (git ") != std::string::npos);
