@@ -77,10 +77,13 @@ def animate_wake(case_path: str | os.PathLike[str], out: str | os.PathLike[str],
     norm = Normalize(-vmax, vmax)
 
     ratio = (zlim[1] - zlim[0]) / max(xlim[1] - xlim[0], 1e-12)
-    fig = Figure(figsize=(8.0, float(np.clip(8.0 * ratio + 1.8, 3.0, 7.0))), layout="constrained")
+    wide = ratio < 0.4
+    fig = Figure(figsize=(8.0, float(np.clip(7.0 * ratio + (2.0 if wide else 1.8), 2.4, 7.0))),
+                 layout="constrained")
     ax = fig.add_subplot()
     sc = ax.scatter([], [], c=[], cmap="RdBu_r", norm=norm, s=9, edgecolors="none")
-    fig.colorbar(sc, ax=ax, shrink=0.8, extend="both").set_label(
+    fig.colorbar(sc, ax=ax, extend="both", orientation="horizontal" if wide else "vertical",
+                 shrink=0.6 if wide else 0.9, aspect=40 if wide else 20).set_label(
         "vortex circulation Γ [m²/s] (counter-clockwise +)")
     (plate,) = ax.plot([], [], color="black", lw=2.5, solid_capstyle="butt")
     stamp = ax.text(0.01, 0.97, "", transform=ax.transAxes, va="top", fontsize="small",
