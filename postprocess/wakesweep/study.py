@@ -8,7 +8,9 @@ on dimension ``point``) and the same index as ``DIR/summary.csv``.
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
+from typing import Union
 
 import h5py
 import numpy as np
@@ -17,11 +19,14 @@ import pandas as pd
 from . import _h5
 
 
+PathLike = Union[str, "os.PathLike[str]"]
+
+
 class StudyError(LookupError):
     """The directory holds no study index that can be read."""
 
 
-def _study_dir(path) -> Path:
+def _study_dir(path: PathLike) -> Path:
     path = Path(path)
     if path.is_file() and path.suffix in (".h5", ".nc", ".csv"):
         return path.parent
@@ -86,14 +91,34 @@ def _frame_from_cases(directory: Path) -> pd.DataFrame:
     return df
 
 
-def load_study(directory) -> pd.DataFrame:
+def _underscored(df: pd.DataFrame) -> pd.DataFrame:
+    """Dots of column names (and of the keys of attrs units/long_name) made underscores."""
+    out = df.rename(columns=lambda c: str(c).replace(".", "_"))
+    out.attrs = dict(df.attrs)
+    for key in ("units", "long_name"):
+        if isinstance(out.attrs.get(key), dict):
+            out.attrs[key] = {k.replace(".", "_"): v for k, v in out.attrs[key].items()}
+    return out
+
+
+def load_study(directory: PathLike, underscore: bool = False) -> pd.DataFrame:
     """The study index as a DataFrame, one row per case (dimension ``case`` of DIR/study.h5).
 
     Falls back to DIR/summary.csv, then to an index rebuilt from DIR/cases/*.h5. Text columns
     are Python str; ``df.attrs`` holds the index's root attributes, ``units`` and
     ``long_name`` (column -> text, from the variables' attributes) and ``source`` (the file
     read). ``directory`` may also be the study.h5 or summary.csv itself.
+
+    ``underscore=True`` renames the dotted parameter columns (``flow.u_inf`` -> ``flow_u_inf``)
+    for ``DataFrame.query`` and attribute access (otherwise quote them:
+    ``df.query("`flow.u_inf` > 10")``).
     """
+    df = _load_study(directory)
+    return _underscored(df) if underscore else df
+
+
+def _load_study(directory: PathLike) -> pd.DataFrame:
+    """The index of DIR, as read (see load_study)."""
     given = Path(directory)
     d = _study_dir(given)
     index = d / "study.h5"
@@ -121,7 +146,7 @@ def load_study(directory) -> pd.DataFrame:
     return df
 
 
-def load_flutter(directory):
+def load_flutter(directory: PathLike) -> pd.DataFrame | None:
     """The flutter boundary of a study (group ``flutter`` of DIR/study.h5, one row per point
     on dimension ``point``): the other swept parameters, ``flutter_speed`` [m/s] and
     ``flutter_frequency_hz`` [Hz] from the nonlinear runs with their bracket uncertainty,
@@ -138,7 +163,7 @@ def load_flutter(directory):
     return df
 
 
-def case_files(directory, df=None) -> list:
+def case_files(directory: PathLike, df: pd.DataFrame | None = None) -> list[str]:
     """Paths of the case files of a study, in index order (DIR/cases/<id>.h5; rows whose file
     is missing are left out)."""
     d = _study_dir(directory)

@@ -1,9 +1,12 @@
 // `wakesweep plan STUDY.yaml`: validates a study and prints its cases, their count and the
 // expected cost. Writes nothing (unless --write-cases, which exports one case file per case).
 #include "wakesweep/cli/commands.hpp"
+#include "wakesweep/io/case_writer.hpp"
 #include "wakesweep/io/config.hpp"
 #include "wakesweep/io/study_config.hpp"
+#include "wakesweep/study/calibration.hpp"
 #include "wakesweep/study/cost.hpp"
+#include "wakesweep/study/resources.hpp"
 #include "wakesweep/study/scheduler.hpp"
 
 #include <fmt/core.h>
@@ -15,6 +18,7 @@
 #include <limits>
 #include <memory>
 #include <numeric>
+#include <optional>
 #include <queue>
 #include <string>
 #include <thread>
@@ -28,7 +32,79 @@ struct PlanArgs {
     std::string write_cases;
     bool quiet = false;
     bool ignore_limits = false;
+    bool no_probe = false;
+    std::string output; // a directory of this study: calibrate on its finished cases
 };
+
+// What the streamed plan keeps of each case for the calibration: its cost, whether it is
+// finished in the output directory, and the most expensive case (the probe's subject).
+struct Streamed {
+    std::vector<double> cost;
+    std::vector<char> done; // case finished in the output directory (not to be run again)
+    double measured = 0.0;  // wall_time of the completed cases of the output directory [s]
+    double expected = 0.0;  // their expected cost [s]
+    std::size_t finished = 0;
+    std::optional<wakesweep::model::CaseSpec> longest;
+    std::string longest_id;
+    double longest_cost = -1.0;
+};
+
+// Adds one case to `st`, looking up its file in the output directory when there is one.
+void note_case(Streamed& st, const PlanArgs& args, const wakesweep::io::StudyCase& c, double cost,
+               bool flutter) {
+    using namespace wakesweep;
+    if (cost > st.longest_cost) {
+        st.longest = c.spec;
+        st.longest_id = c.id;
+        st.longest_cost = cost;
+    }
+    st.cost.push_back(cost);
+    st.done.push_back(0);
+    if (args.output.empty() || flutter) return;
+    const std::string path =
+        (std::filesystem::path(args.output) / "cases" / (c.id + ".h5")).string();
+    const io::CaseFileInfo info = io::read_case_info(path);
+    if (!info.ok || (info.status != "completed" && info.status != "diverged")) return;
+    const auto hash = info.strings.find("case_hash");
+    const auto wall = info.numbers.find("wall_time");
+    if (hash == info.strings.end() || hash->second != c.id || wall == info.numbers.end() ||
+        !(wall->second > 0.0))
+        return;
+    st.done.back() = 1;
+    ++st.finished;
+    // A diverged case stopped early: only completed ones measure the full cost.
+    if (info.status != "completed") return;
+    st.measured += wall->second;
+    st.expected += cost;
+}
+
+// The calibration of the costs (study/calibration.hpp) and what to say about it.
+struct Calibrated {
+    double factor = 1.0;
+    std::string how;
+};
+
+Calibrated calibrate(const PlanArgs& args, const Streamed& st, int pool, int kernel_threads) {
+    using namespace wakesweep;
+    Calibrated c;
+    if (st.expected > 0.0) {
+        c.factor = st.measured / st.expected;
+        c.how = fmt::format("calibrated on the {} finished cases in {}: they took {:.2f} x "
+                            "the reference model's time",
+                            st.finished, args.output, c.factor);
+        return c;
+    }
+    if (args.no_probe || !st.longest) {
+        c.how = "reference model, not calibrated (--no-probe); see docs/study-file.md";
+        return c;
+    }
+    const study::ProbeResult r = study::probe_speed(*st.longest, pool, kernel_threads);
+    c.factor = r.factor;
+    c.how = fmt::format("calibrated by a {:.2f} s probe ({} steps of case {}, {} at a time): "
+                        "this machine takes {:.2f} x the reference model's time",
+                        r.seconds, r.steps, st.longest_id, r.copies, r.factor);
+    return c;
+}
 
 // Wall time of list scheduling, longest first, on `workers` workers (what `run` does).
 double makespan(std::vector<double> cost, int workers) {
@@ -58,22 +134,26 @@ wakesweep::cli::CommandRunner add_plan(CLI::App& app) {
     sub->add_option("STUDY", args->input, "study file (YAML)")
         ->required()
         ->check(CLI::ExistingFile);
-    sub->add_option("-j,--jobs", args->jobs,
-                    "threads to estimate the wall time for (default: all cores)")
+    sub->add_option(
+           "-j,--jobs", args->jobs,
+           "threads to estimate the wall time for (default: the CPUs this process may use)")
         ->check(CLI::PositiveNumber);
     sub->add_option("--write-cases", args->write_cases,
                     "also write each case as DIR/<id>.yaml (a case file for `wakesweep case`)");
     sub->add_flag("-q,--quiet", args->quiet, "no case table, only the totals");
     sub->add_flag("--ignore-limits", args->ignore_limits,
                   "plan even cases over the study's limits (steps, memory per case, cases)");
+    sub->add_flag("--no-probe", args->no_probe,
+                  "do not time a short probe of the longest case (reference-machine model)");
+    sub->add_option("-o,--output", args->output,
+                    "the study's output directory: calibrate on its finished cases and "
+                    "estimate what is left to run");
     return [args]() -> int {
         using namespace wakesweep;
-        const int jobs = args->jobs > 0
-                             ? args->jobs
-                             : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+        const int jobs = args->jobs > 0 ? args->jobs : study::default_threads(1);
         // The table is streamed: each case is printed as it is resolved, none is kept (the
         // costs are, 8 bytes a case, for the makespan).
-        std::vector<double> cost;
+        Streamed st;
         std::int64_t steps = 0;
         std::vector<std::size_t> width;
         bool header_done = false;
@@ -108,7 +188,7 @@ wakesweep::cli::CommandRunner add_plan(CLI::App& app) {
         load.ignore_limits = args->ignore_limits;
         load.on_case = [&](const io::Study& study, const io::StudyCase& c) {
             if (!header_done) print_header(study);
-            cost.push_back(study::expected_cost(c.spec));
+            note_case(st, *args, c, study::expected_cost(c.spec), study.flutter.has_value());
             const std::int64_t n = study::expected_steps(c.spec);
             steps = n > std::numeric_limits<std::int64_t>::max() - steps
                         ? std::numeric_limits<std::int64_t>::max()
@@ -117,7 +197,7 @@ wakesweep::cli::CommandRunner add_plan(CLI::App& app) {
                 std::string line = fmt::format("{:>6}  {:<16}", c.index, c.id);
                 for (std::size_t k = 0; k < width.size(); ++k)
                     line += fmt::format("  {:<{}}", c.swept[k], width[k]);
-                line += fmt::format("  {:>8}  {:>10.3g}", n, cost.back());
+                line += fmt::format("  {:>8}  {:>10.3g}", n, st.cost.back());
                 fmt::print("{}\n", line);
             }
             if (!args->write_cases.empty()) {
@@ -137,14 +217,51 @@ wakesweep::cli::CommandRunner add_plan(CLI::App& app) {
             return cli::k_exit_bad_input;
         }
         if (!header_done) print_header(study);
-        const double total = std::accumulate(cost.begin(), cost.end(), 0.0);
-        const study::ThreadPlan plan = study::plan_threads(jobs, study.case_count);
-        fmt::print("{} cases, {} time steps; expected cost {} on one core, about {} wall with "
-                   "-j {} ({} cases at a time, {} kernel thread{} each; estimate for the "
-                   "reference machine, see docs/study-file.md)\n",
-                   study.case_count, steps, seconds_text(total),
-                   seconds_text(makespan(cost, plan.pool) / plan.kernel_threads), jobs, plan.pool,
-                   plan.kernel_threads, plan.kernel_threads == 1 ? "" : "s");
+        const std::size_t n_cases = study.case_count;
+        const study::ThreadPlan plan = study::plan_threads(jobs, n_cases);
+        // The probe runs as many copies at once as `run` would run cases (flutter: the
+        // evaluations of a round, `scan` per point).
+        const study::ThreadPlan probe_plan =
+            study.flutter ? study::plan_threads(jobs, n_cases * study.flutter->scan) : plan;
+        const Calibrated cal = calibrate(*args, st, probe_plan.pool, probe_plan.kernel_threads);
+        std::vector<double> left;
+        for (std::size_t i = 0; i < st.cost.size(); ++i)
+            if (!st.done[i]) left.push_back(st.cost[i] * cal.factor);
+        const std::size_t finished = st.cost.size() - left.size();
+        if (study.flutter) {
+            // Each point runs its evaluations in rounds; a round's evaluations of all points
+            // run at once, so the wall time is the sum of the rounds' makespans.
+            const study::FlutterSettings& f = *study.flutter;
+            const std::size_t evaluations = study::expected_flutter_evaluations(f);
+            const std::size_t rounds = study::expected_flutter_rounds(f);
+            double total = 0.0, wall = 0.0;
+            const study::ThreadPlan eval_plan = study::plan_threads(jobs, n_cases * evaluations);
+            for (std::size_t r = 0; r < rounds; ++r) {
+                const std::size_t per_point =
+                    r == 0 ? std::min(f.scan, evaluations)
+                           : std::min<std::size_t>(2, evaluations - f.scan - 2 * (r - 1));
+                std::vector<double> round;
+                for (const double c : left)
+                    for (std::size_t k = 0; k < per_point; ++k) round.push_back(c);
+                total += std::accumulate(round.begin(), round.end(), 0.0);
+                wall += makespan(round, eval_plan.pool) / eval_plan.kernel_threads;
+            }
+            fmt::print("{} boundary points x about {} evaluations ({} rounds; at most {}): "
+                       "expected cost {} on one core, about {} wall with -j {} ({})\n",
+                       n_cases, evaluations, rounds, f.max_evaluations, seconds_text(total),
+                       seconds_text(wall), jobs, cal.how);
+        } else {
+            const double total = std::accumulate(left.begin(), left.end(), 0.0);
+            fmt::print(
+                "{} cases{}, {} time steps; expected cost {} on one core, about {} wall "
+                "with -j {} ({} cases at a time, {} kernel thread{} each; {})\n",
+                n_cases,
+                finished > 0 ? fmt::format(" ({} finished, {} to run)", finished, left.size())
+                             : std::string(),
+                steps, seconds_text(total),
+                seconds_text(makespan(left, plan.pool) / plan.kernel_threads), jobs, plan.pool,
+                plan.kernel_threads, plan.kernel_threads == 1 ? "" : "s", cal.how);
+        }
         if (!args->write_cases.empty())
             fmt::print("wrote {} case files to {}\n", study.case_count, args->write_cases);
         return cli::k_exit_ok;

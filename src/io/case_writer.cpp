@@ -1,6 +1,7 @@
 #include "wakesweep/io/case_writer.hpp"
 
 #include "wakesweep/io/hdf5.hpp"
+#include "wakesweep/io/provenance.hpp"
 
 #include "errno_text.hpp"
 
@@ -38,8 +39,8 @@ struct ColumnSpec {
 // Root datasets on dimension `time` (time is the coordinate variable). Order = HistorySample.
 constexpr ColumnSpec k_history_columns[] = {
     {"time", "s",
-     "simulation time at the end of the stored step; the loads are those of the state at "
-     "this time"},
+     "simulation time at the end of the stored step: the kinematics are the state at this "
+     "time, the loads the mean of the steps before and after it (docs/case-file.md)"},
     {"Hx", "m", "midchord position along x"},
     {"Hz", "m", "midchord position along z (up)"},
     {"alpha", "rad", "angle of attack, nose up positive"},
@@ -340,6 +341,7 @@ void CaseWriter::finish(const model::CaseOutcome& outcome, const CaseMetadata& m
                                                     ? library_version()
                                                     : metadata.wakesweep_version);
         file.set_attribute("config", metadata.config);
+        write_provenance(file);
         for (const auto& [name, value] : metadata.attributes) set_attribute(file, name, value);
 
         hdf5::Group parameters = file.create_group("parameters");
