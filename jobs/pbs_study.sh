@@ -60,6 +60,7 @@ case $code in
         qsub -W depend="afterany:${PBS_JOBID:?}" -v "STUDY=$STUDY,OUT=$OUT,RESUBMIT=1" "$JOB_SCRIPT"
     fi
     ;;
+4) echo "wakesweep: $OUT is in use by another run (its lock); not resubmitted" ;;
 *) echo "wakesweep: ended with code $code; qsub again to resume" ;;
 esac
 exit $code

@@ -61,6 +61,7 @@ case $code in
             --dependency="afterany:$me" "$JOB_SCRIPT"
     fi
     ;;
+4) echo "wakesweep: shard $SHARD of $OUT is in use by another run (its lock); not resubmitted" ;;
 *) echo "wakesweep: shard $SHARD ended with code $code (killed?); submit again to resume" ;;
 esac
 exit $code

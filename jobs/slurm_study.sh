@@ -67,6 +67,7 @@ case $code in
         sbatch --export=ALL --dependency="afterany:${SLURM_JOB_ID:?}" "$JOB_SCRIPT"
     fi
     ;;
+4) echo "wakesweep: $OUT is in use by another run (its lock); not resubmitted" ;;
 *) echo "wakesweep: ended with code $code (killed?); submit again to resume" ;;
 esac
 exit $code
