@@ -5,6 +5,7 @@
 // calibration of `plan` (a timed probe, or the finished cases of a directory; flutter studies
 // by their evaluations).
 
+#include "support/cli_runner.hpp"
 #include "wakesweep/io/case_writer.hpp"
 #include "wakesweep/io/hdf5.hpp"
 #include "wakesweep/io/provenance.hpp"
@@ -33,31 +34,14 @@ using namespace wakesweep;
 namespace {
 
 fs::path scratch(const std::string& name) {
-    const fs::path dir = fs::path(WAKESWEEP_BINARY_DIR) / "test-output" / "provenance" / name;
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
+    return test::scratch_dir("provenance", name);
 }
 
-struct Result {
-    int code = -1;
-    std::string output; // stdout and stderr
-};
+using Result = test::CliResult;
 
 // `env_prefix` e.g. "SLURM_STEP_NUM_TASKS=4 " (run through /bin/sh).
 Result run_cli(const std::string& arguments, const std::string& env_prefix = "") {
-    const fs::path log = fs::path(WAKESWEEP_BINARY_DIR) / "test-output" / "provenance" /
-                         ("log-" + std::to_string(::getpid()) + ".txt");
-    const std::string command =
-        env_prefix + "'" + WAKESWEEP_CLI + "' " + arguments + " > '" + log.string() + "' 2>&1";
-    const int status = std::system(command.c_str());
-    Result r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    std::ifstream in(log);
-    std::ostringstream text;
-    text << in.rdbuf();
-    r.output = text.str();
-    return r;
+    return test::run_cli("provenance", arguments, env_prefix);
 }
 
 // Six 30-step cases of the paper's section.

@@ -5,6 +5,7 @@
 // study followed by a resume (every case exactly once, no corrupt file trusted), and the
 // index rebuilt from the case files. Cases are short (20-250 steps) to keep this fast.
 
+#include "support/cli_runner.hpp"
 #include "wakesweep/io/case_writer.hpp"
 #include "wakesweep/io/hdf5.hpp"
 
@@ -33,10 +34,7 @@ using namespace wakesweep;
 namespace {
 
 fs::path scratch(const std::string& name) {
-    const fs::path dir = fs::path(WAKESWEEP_BINARY_DIR) / "test-output" / "study_cli" / name;
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
+    return test::scratch_dir("study_cli", name);
 }
 
 // The paper's section (sigma 0.1, mu 0.05, 12.5/2.5/5 Hz) released at 5 deg. u = 40 m/s is
@@ -63,24 +61,10 @@ fs::path write_study(const fs::path& dir, const std::string& text) {
     return p;
 }
 
-struct Result {
-    int code = -1;
-    std::string output; // stdout and stderr
-};
+using Result = test::CliResult;
 
 Result run_cli(const std::string& arguments) {
-    const fs::path log = fs::path(WAKESWEEP_BINARY_DIR) / "test-output" / "study_cli" /
-                         ("log-" + std::to_string(::getpid()) + ".txt");
-    const std::string command =
-        std::string("'") + WAKESWEEP_CLI + "' " + arguments + " > '" + log.string() + "' 2>&1";
-    const int status = std::system(command.c_str());
-    Result r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    std::ifstream in(log);
-    std::ostringstream text;
-    text << in.rdbuf();
-    r.output = text.str();
-    return r;
+    return test::run_cli("study_cli", arguments);
 }
 
 // A `wakesweep` child process (fork + exec), output to `log`.
