@@ -3,6 +3,7 @@
 // protocol, and the netCDF-4 readers (xarray with netCDF4 and, when installed, h5netcdf).
 // Values are stored as binary64, so every comparison of numbers here is exact.
 
+#include "support/cli_runner.hpp"
 #include "wakesweep/io/case_writer.hpp"
 #include "wakesweep/io/hdf5.hpp"
 
@@ -26,10 +27,7 @@ using namespace wakesweep;
 namespace {
 
 fs::path scratch(const std::string& name) {
-    const fs::path dir = fs::path(WAKESWEEP_BINARY_DIR) / "test-output" / "case_writer" / name;
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
+    return test::scratch_dir("case_writer", name);
 }
 
 // Sample i has field k equal to 100 i + k, so any shuffled or shifted row shows.

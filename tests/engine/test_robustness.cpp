@@ -6,6 +6,7 @@
 // clean run; inputs never overwritten; located input errors; resource limits before anything
 // runs; Fletcher-32 checksums and `verify`; UTF-8 attributes.
 
+#include "support/cli_runner.hpp"
 #include "wakesweep/io/case_writer.hpp"
 #include "wakesweep/io/hdf5.hpp"
 #include "wakesweep/io/output_dir.hpp"
@@ -38,17 +39,7 @@ using namespace wakesweep;
 namespace {
 
 fs::path scratch(const std::string& name) {
-    const fs::path dir = fs::path(WAKESWEEP_BINARY_DIR) / "test-output" / "robustness" / name;
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
-
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
+    return test::scratch_dir("robustness", name);
 }
 
 struct Result {
@@ -85,7 +76,7 @@ Result run(const std::vector<std::string>& arguments, const fs::path& cwd = {},
     ::waitpid(pid, &status, 0);
     Result r;
     r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    r.output = slurp(log);
+    r.output = test::read_text(log);
     return r;
 }
 
@@ -261,7 +252,7 @@ TEST_CASE("a file-size limit (EFBIG) fails the cases it hits: exit 1, one-line m
     CHECK(contains(full.output, "2 could not be written (a full disk?)"));
     CHECK(parts(out).empty());
     CHECK(case_files(out).size() == 2); // the short cases
-    const std::string csv = slurp(out / "summary.csv");
+    const std::string csv = test::read_text(out / "summary.csv");
     CHECK(contains(csv, "cannot write the case file: cannot write "));
     CHECK(contains(csv, "File too large (errno 27, EFBIG)"));
     CHECK(contains(csv, ".h5.part'"));
@@ -276,7 +267,7 @@ TEST_CASE("a file-size limit (EFBIG) fails the cases it hits: exit 1, one-line m
     CHECK(resume.code == 0);
     CHECK(contains(resume.output, "2 ran, 2 skipped"));
     require_same_cases(out, clean);
-    CHECK(slurp(out / "summary.csv").size() > 0);
+    CHECK(test::read_text(out / "summary.csv").size() > 0);
 }
 
 TEST_CASE("`wakesweep case` on a full file system exits 1 with one line, no crash, no .part",
@@ -340,7 +331,7 @@ TEST_CASE("a full tmpfs (ENOSPC): cases fail with the errno, the resume after sp
     const Result full = run({"run", study.string(), "-o", out.string(), "-j", "1"});
     INFO(full.output);
     CHECK(full.code == 1);
-    CHECK(contains(full.output + slurp(out / "summary.csv"), "(errno 28, ENOSPC)"));
+    CHECK(contains(full.output + test::read_text(out / "summary.csv"), "(errno 28, ENOSPC)"));
     CHECK(parts(out).empty());
     REQUIRE(::mount("tmpfs", mnt.c_str(), "tmpfs", MS_REMOUNT, "size=16m") == 0);
     const Result resume = run({"run", study.string(), "-o", out.string(), "-j", "1"});
@@ -360,29 +351,29 @@ TEST_CASE("the input study is never overwritten; -o \"\" and another study's dir
     const Result here = run({"run", "study.yaml", "-o", ".", "-j", "1"}, dir);
     INFO(here.output);
     CHECK(here.code == 0);
-    CHECK(slurp(study) == text); // comments kept: nothing wrote over it
+    CHECK(test::read_text(study) == text); // comments kept: nothing wrote over it
     CHECK(fs::exists(dir / "study.resolved.yaml"));
     CHECK(run({"run", "study.yaml", "-o", ".", "-j", "1"}, dir).code == 0); // resume
 
     const Result not_dir = run({"run", study.string(), "-o", study.string()});
     CHECK(not_dir.code == 1);
     CHECK(contains(not_dir.output, "(errno 20, ENOTDIR)"));
-    CHECK(slurp(study) == text);
+    CHECK(test::read_text(study) == text);
 
     const Result empty = run({"run", study.string(), "-o", ""});
     CHECK(empty.code == 2);
     CHECK(contains(empty.output, "must not be empty"));
 
     const fs::path other = write(dir / "other.yaml", study_text("[7.0, 8.0]"));
-    const std::string resolved = slurp(dir / "study.resolved.yaml");
+    const std::string resolved = test::read_text(dir / "study.resolved.yaml");
     const Result refused = run({"run", other.string(), "-o", dir.string(), "-j", "1"});
     INFO(refused.output);
     CHECK(refused.code == 2);
     CHECK(contains(refused.output, "holds another study"));
-    CHECK(slurp(dir / "study.resolved.yaml") == resolved);
+    CHECK(test::read_text(dir / "study.resolved.yaml") == resolved);
     const Result forced = run({"run", other.string(), "-o", dir.string(), "-j", "1", "--force"});
     CHECK(forced.code == 0);
-    CHECK(slurp(dir / "study.resolved.yaml") != resolved);
+    CHECK(test::read_text(dir / "study.resolved.yaml") != resolved);
 }
 
 TEST_CASE("another study is told from the same study written by another path or version",

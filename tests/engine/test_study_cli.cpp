@@ -166,13 +166,6 @@ std::map<std::string, std::string> statuses(const fs::path& out) {
     return by_id;
 }
 
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
 bool final_status(const std::string& s) {
     return s == "completed" || s == "diverged" || s == "failed";
 }
@@ -231,19 +224,19 @@ TEST_CASE("run writes the outputs, a second run resumes without re-running anyth
     CHECK(info.numbers.count("wall_time") == 1);
 
     const auto before = inodes(out);
-    const std::string csv_before = slurp(out / "summary.csv");
+    const std::string csv_before = test::read_text(out / "summary.csv");
     const Result second = run_cli(args);
     INFO(second.output);
     CHECK(second.code == 0);
     CHECK(second.output.find("0 ran, 6 skipped") != std::string::npos);
-    CHECK(inodes(out) == before);                    // no file rewritten
-    CHECK(slurp(out / "summary.csv") == csv_before); // same index
+    CHECK(inodes(out) == before);                              // no file rewritten
+    CHECK(test::read_text(out / "summary.csv") == csv_before); // same index
 
     // The index is rebuilt from the case files when missing.
     fs::remove(out / "study.h5");
     fs::remove(out / "summary.csv");
     CHECK(run_cli(args).code == 0);
-    CHECK(slurp(out / "summary.csv") == csv_before);
+    CHECK(test::read_text(out / "summary.csv") == csv_before);
     {
         const io::hdf5::File index = io::hdf5::File::open_read_only((out / "study.h5").string());
         const std::vector<double> u = index.open_dataset("flow.u_inf").read<double>();
@@ -348,7 +341,7 @@ TEST_CASE("SIGTERM stops a running study resumably (exit 3), the resume runs the
     const fs::path out = dir / "out";
     std::map<std::string, ino_t> at_signal;
     const int code = interrupt_study(dir, SIGTERM, 3, at_signal);
-    INFO(slurp(dir / "run-15.log"));
+    INFO(test::read_text(dir / "run-15.log"));
     REQUIRE(code == 3);
     REQUIRE(fs::exists(out / "summary.csv")); // the index is written on the way out
     const auto s = statuses(out);
@@ -450,7 +443,7 @@ print("ok")
     const std::string command = "/usr/bin/python3 '" + script.string() + "' '" + out.string() +
                                 "' > '" + (dir / "py.log").string() + "' 2>&1";
     const int status = std::system(command.c_str());
-    INFO(slurp(dir / "py.log"));
+    INFO(test::read_text(dir / "py.log"));
     CHECK(status == 0);
 }
 
@@ -500,12 +493,12 @@ TEST_CASE("a flutter study searches each point with ordinary cases and resumes w
     }
     // Resume: the same rounds find every evaluation done.
     const auto before = inodes(out);
-    const std::string csv_before = slurp(out / "flutter.csv");
+    const std::string csv_before = test::read_text(out / "flutter.csv");
     const Result second = run_cli(args);
     INFO(second.output);
     CHECK(second.code == 0);
     for (const auto& [name, inode] : inodes(out)) CHECK(before.at(name) == inode);
-    CHECK(slurp(out / "flutter.csv") == csv_before);
+    CHECK(test::read_text(out / "flutter.csv") == csv_before);
     // A flutter study is not sharded (each round needs the one before).
     CHECK(run_cli(args + " --shard 1/2").code == 2);
     // plan says what the cases are.

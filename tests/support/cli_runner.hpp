@@ -22,6 +22,14 @@ inline std::filesystem::path scratch_dir(const std::string& suite, const std::st
     return dir;
 }
 
+// The whole content of a file ("" when it cannot be read).
+inline std::string read_text(const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
+}
+
 struct CliResult {
     int code = -1;      // exit code; -1 when killed by a signal
     std::string output; // stdout and stderr
@@ -39,10 +47,7 @@ inline CliResult run_cli(const std::string& suite, const std::string& arguments,
     const int status = std::system(command.c_str());
     CliResult r;
     r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    std::ifstream in(log);
-    std::ostringstream text;
-    text << in.rdbuf();
-    r.output = text.str();
+    r.output = read_text(log);
     return r;
 }
 
