@@ -169,17 +169,10 @@ struct Timing final : Observer {
     void wake(const WakeSnapshot&) override {}
 };
 
-void bench_long_case(benchmark::State& state, KernelKind kind, int threads) {
-    CaseSpec spec;
-    spec.flow.u_inf = 20.0;
-    spec.motion.initial.alpha_deg = 2.0;
-    spec.motion.pitch = {2.0, 3.0, 0.0};
-    spec.solver.dt = 1e-3;
-    spec.solver.t_end = 3.0;
-    spec.solver.kernel = kind;
-    spec.solver.fmm_tolerance = 1e-10;
-    spec.solver.threads = threads;
-    spec.output.wake_every = 0;
+// Runs `spec` once per benchmark iteration: counters case_seconds and case_cpu_seconds (best
+// wall and CPU time of a whole run), vortices (at the end) and, with `step_counter`, the best
+// median wall time of the last 100 steps under that name.
+void time_runs(benchmark::State& state, const CaseSpec& spec, const char* step_counter = nullptr) {
     double best = 1e300, best_step = 1e300, best_cpu = 1e300;
     std::size_t vortices = 0;
     for (auto _ : state) {
@@ -204,8 +197,22 @@ void bench_long_case(benchmark::State& state, KernelKind kind, int threads) {
     }
     state.counters["case_seconds"] = best;
     state.counters["case_cpu_seconds"] = best_cpu;
-    state.counters["step_seconds_at_3000"] = best_step;
+    if (step_counter != nullptr) state.counters[step_counter] = best_step;
     state.counters["vortices"] = static_cast<double>(vortices);
+}
+
+void bench_long_case(benchmark::State& state, KernelKind kind, int threads) {
+    CaseSpec spec;
+    spec.flow.u_inf = 20.0;
+    spec.motion.initial.alpha_deg = 2.0;
+    spec.motion.pitch = {2.0, 3.0, 0.0};
+    spec.solver.dt = 1e-3;
+    spec.solver.t_end = 3.0;
+    spec.solver.kernel = kind;
+    spec.solver.fmm_tolerance = 1e-10;
+    spec.solver.threads = threads;
+    spec.output.wake_every = 0;
+    time_runs(state, spec, "step_seconds_at_3000");
 }
 
 // A long aeroelastic record: the paper's section (sigma 0.1, mu 0.05, f_z 2.5 Hz, f_alpha
@@ -226,24 +233,7 @@ void bench_long_record(benchmark::State& state, double t_end, double distance) {
     spec.solver.threads = 1;
     spec.solver.far_wake.distance = distance;
     spec.output.wake_every = 0;
-    double best = 1e300, best_cpu = 1e300;
-    std::size_t vortices = 0;
-    for (auto _ : state) {
-        Timing obs;
-        const double c0 = clock_seconds(CLOCK_PROCESS_CPUTIME_ID);
-        const auto t0 = std::chrono::steady_clock::now();
-        Simulation sim(spec);
-        sim.run(obs);
-        const double dt =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        state.SetIterationTime(dt);
-        best = std::min(best, dt);
-        best_cpu = std::min(best_cpu, clock_seconds(CLOCK_PROCESS_CPUTIME_ID) - c0);
-        vortices = obs.n;
-    }
-    state.counters["case_seconds"] = best;
-    state.counters["case_cpu_seconds"] = best_cpu;
-    state.counters["vortices"] = static_cast<double>(vortices);
+    time_runs(state, spec);
 }
 
 const int k_registered = [] {
