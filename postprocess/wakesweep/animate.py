@@ -18,7 +18,7 @@ from matplotlib.colors import Normalize
 from matplotlib.figure import Figure
 
 from .case import CaseFileError, case_params
-from .plots import headline
+from .plots import headline, _wake_axes
 
 
 def _frames(path: Path, every: int, max_frames: int | None):
@@ -88,12 +88,7 @@ def animate_wake(case_path: str | os.PathLike[str], out: str | os.PathLike[str],
     (plate,) = ax.plot([], [], color="black", lw=2.5, solid_capstyle="butt")
     stamp = ax.text(0.01, 0.97, "", transform=ax.transAxes, va="top", fontsize="small",
                     family="monospace")
-    ax.set_xlim(*xlim)
-    ax.set_ylim(*zlim)
-    ax.set_aspect("equal", adjustable="box")
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("z [m]")
-    ax.grid(True, alpha=0.3)
+    _wake_axes(ax, xlim, zlim)
     try:
         ax.set_title(headline(case_params(case_path)) or case_path.stem, fontsize="medium")
     except (OSError, ValueError):

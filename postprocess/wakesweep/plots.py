@@ -56,6 +56,16 @@ def _axes_list(ax: AxesArg, n: int, figsize: tuple[float, float],
     return axes[0].figure, axes
 
 
+def _wake_axes(ax: Axes, xlim: tuple[float, float], zlim: tuple[float, float]) -> None:
+    """The frame of a wake picture (plot_wake, animate): limits, equal scales, x and z in metres."""
+    ax.set_xlim(*xlim)
+    ax.set_ylim(*zlim)
+    ax.set_aspect("equal", adjustable="box")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("z [m]")
+    ax.grid(True, alpha=0.3)
+
+
 def _colorbar(fig: Figure, ax: Axes, mappable: Any, label: str, **kwargs: Any) -> Any:
     """A colour bar for ``ax``; the one this package put there before is removed first, so
     that drawing again on the same axes does not stack colour bars."""
@@ -268,12 +278,7 @@ def plot_wake(snapshot: WakeSnapshot | Any, t: float | None = None,
                   extend="both" if clipped else "neither", **bar)
     ax.plot([xl, xt], [zl, zt], color="black", lw=2.5, solid_capstyle="butt", label="plate")
     ax.plot([snapshot.Hx], [snapshot.Hz], "o", color="black", ms=3)
-    ax.set_xlim(*xlim)
-    ax.set_ylim(*zlim)
-    ax.set_aspect("equal", adjustable="box")
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("z [m]")
-    ax.grid(True, alpha=0.3)
+    _wake_axes(ax, xlim, zlim)
     if title is None:
         head = ""
         if snapshot.path:
