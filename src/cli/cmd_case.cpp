@@ -1,5 +1,7 @@
-// `wakesweep case CASE.yaml -o OUT.h5`: one case, no study.
+// `wakesweep case CASE.yaml -o OUT.h5 [--restart OLD.h5]`: one case, no study; with --restart
+// it continues OLD's final state (docs/case-file.md, "Restart").
 #include "wakesweep/cli/commands.hpp"
+#include "wakesweep/io/checkpoint_file.hpp"
 #include "wakesweep/io/config.hpp"
 #include "wakesweep/io/run_case.hpp"
 #include "wakesweep/io/study_config.hpp"
@@ -7,6 +9,8 @@
 #include <fmt/core.h>
 
 #include <chrono>
+#include <exception>
+#include <optional>
 #include <string>
 
 namespace {
@@ -15,7 +19,29 @@ struct CaseArgs {
     std::string input;
     std::string output;
     bool ignore_limits = false;
+    std::string restart; // OLD.h5 to continue from, or empty
 };
+
+// OLD's checkpoint when `spec` (from `input`) may continue it; otherwise prints why and gives
+// nullopt.
+std::optional<wakesweep::io::RestartSource> restart_source(const CaseArgs& args,
+                                                           const wakesweep::model::CaseSpec& spec) {
+    using namespace wakesweep;
+    io::RestartSource source;
+    try {
+        source = io::load_restart_source(args.restart);
+    } catch (const std::exception& e) {
+        fmt::print(stderr, "wakesweep case: --restart {}: {}\n", args.restart, e.what());
+        return std::nullopt;
+    }
+    if (const std::string why = model::restart_conflict(source.spec, source.checkpoint, spec);
+        !why.empty()) {
+        fmt::print(stderr, "wakesweep case: {} cannot continue {} (t = {} s): {}\n", args.input,
+                   args.restart, source.checkpoint.time, why);
+        return std::nullopt;
+    }
+    return source;
+}
 
 wakesweep::cli::CommandRunner add_case(CLI::App& app) {
     auto args = std::make_shared<CaseArgs>();
@@ -25,6 +51,10 @@ wakesweep::cli::CommandRunner add_case(CLI::App& app) {
         ->required();
     sub->add_flag("--ignore-limits", args->ignore_limits,
                   "run even a case over the default limits (steps, memory; docs/study-file.md)");
+    sub->add_option("--restart", args->restart,
+                    "continue from the final state and time of this case file, with CASE's "
+                    "parameters, up to CASE's solver.t_end (docs/case-file.md, Restart)")
+        ->check(CLI::ExistingFile);
     return [args]() -> int {
         using namespace wakesweep;
         model::CaseSpec spec;
@@ -37,6 +67,15 @@ wakesweep::cli::CommandRunner add_case(CLI::App& app) {
             return cli::k_exit_bad_input;
         }
         io::RunCaseOptions opt;
+        std::optional<io::RestartSource> restart;
+        if (!args->restart.empty()) {
+            restart = restart_source(*args, spec);
+            if (!restart) return cli::k_exit_bad_input;
+            opt.restart = &restart->checkpoint;
+            opt.attributes = {{"restart.from", args->restart},
+                              {"restart.time", restart->checkpoint.time},
+                              {"restart.step", static_cast<double>(restart->checkpoint.step)}};
+        }
         opt.stop = cli::install_stop_handlers();
         const auto t0 = std::chrono::steady_clock::now();
         const model::CaseOutcome out = io::run_case_to_file(spec, args->output, opt);

@@ -382,7 +382,7 @@ int run_command(const RunArgs& args) {
                 model::CaseSpec spec = list[i].spec;
                 if (spec.solver.threads == 0) spec.solver.threads = kernel_threads;
                 return io::run_study_case(spec, case_path(i), {s.name, list[i].index, list[i].id},
-                                          &stop, durable);
+                                          &stop, durable, !args.force);
             };
             return study::run_study(cost, store, options, farm.get());
         };
@@ -444,7 +444,8 @@ int run_command(const RunArgs& args) {
                            (dir / "summary.csv").string());
             if (report.interrupted)
                 fmt::print("wakesweep run: stopped with {} case{} of this {} not done; run the "
-                           "same command again to resume\n",
+                           "same command again to resume (an interrupted case continues from "
+                           "the checkpoint in its file)\n",
                            report.unfinished, report.unfinished == 1 ? "" : "s",
                            shard.count > 1 ? "shard" : "study");
             else if (report.failed > 0) {

@@ -3,6 +3,7 @@
 #include "wakesweep/io/hdf5.hpp"
 #include "wakesweep/io/provenance.hpp"
 
+#include "checkpoint_hdf5.hpp"
 #include "errno_text.hpp"
 
 #include <fcntl.h>
@@ -11,6 +12,7 @@
 #include <algorithm>
 #include <charconv>
 #include <filesystem>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <system_error>
@@ -216,6 +218,7 @@ struct CaseWriter::Impl {
     Table history;
     Table snapshots;
     Table vortices;
+    std::optional<model::Checkpoint> checkpoint; // written last by finish()
 
     Impl(std::string part_path, const CaseWriterOptions& opts)
         : options(opts), part(std::move(part_path)), file(hdf5::File::create(part)),
@@ -323,6 +326,11 @@ void CaseWriter::wake(const model::WakeSnapshot& snapshot) {
     }
 }
 
+void CaseWriter::set_checkpoint(const model::Checkpoint& checkpoint) {
+    require_open(m_impl.get(), m_path, m_error);
+    m_impl->checkpoint = checkpoint;
+}
+
 void CaseWriter::finish(const model::CaseOutcome& outcome, const CaseMetadata& metadata) {
     require_open(m_impl.get(), m_path, m_error);
     try {
@@ -353,6 +361,7 @@ void CaseWriter::finish(const model::CaseOutcome& outcome, const CaseMetadata& m
                 parameters.set_attribute(key, text);
         }
         parameters.close();
+        if (impl.checkpoint) detail::write_checkpoint(file, *impl.checkpoint);
 
         impl.close();
         if (impl.options.durable) fsync_file(impl.part);

@@ -42,7 +42,9 @@ model::CaseOutcome run_case_to_file(const model::CaseSpec& spec, const std::stri
     model::CaseOutcome outcome;
     try {
         model::Simulation sim(spec);
+        if (options.restart != nullptr) sim.restart_from(*options.restart);
         outcome = sim.run(writer, options.stop);
+        writer.set_checkpoint(sim.checkpoint());
     } catch (const std::exception& e) {
         outcome.status = model::CaseStatus::failed;
         outcome.message = std::string("simulation error: ") + e.what();

@@ -1,7 +1,9 @@
 #include "wakesweep/io/study_case.hpp"
 
 #include "wakesweep/io/case_writer.hpp"
+#include "wakesweep/io/checkpoint_file.hpp"
 #include "wakesweep/io/config.hpp"
+#include "wakesweep/io/provenance.hpp"
 #include "wakesweep/io/run_case.hpp"
 #include "wakesweep/model/simulation.hpp"
 #include "wakesweep/study/metrics.hpp"
@@ -37,11 +39,32 @@ class Tee final : public model::Observer {
 
 } // namespace
 
+bool resumable_case_file(const std::string& path, const std::string& hash,
+                         const model::CaseSpec& spec) noexcept {
+    try {
+        const CaseFileInfo info = read_case_info(path);
+        if (!info.ok || info.status != "interrupted") return false;
+        const auto stored_hash = info.strings.find("case_hash");
+        if (stored_hash == info.strings.end() || stored_hash->second != hash) return false;
+        if (stored_build_id(path) != build_id()) return false;
+        const RestartSource source = load_restart_source(path);
+        model::CaseSpec a = source.spec, b = spec;
+        a.solver.threads = b.solver.threads = 0; // the thread plan of a run, not the case
+        if (to_yaml(a) != to_yaml(b)) return false;
+        return model::restart_conflict(source.spec, source.checkpoint, spec).empty();
+    } catch (...) {
+        return false;
+    }
+}
+
 study::CaseResult run_study_case(const model::CaseSpec& spec, const std::string& path,
                                  const StudyCaseLabel& label, const std::atomic<bool>* stop,
-                                 bool durable) {
+                                 bool durable, bool resume) {
     study::CaseResult result;
     result.index = label.index;
+    // Decided before the writer exists; the interrupted file stays at `path` until the rename
+    // replaces it, so a run killed while resuming resumes from it again.
+    const bool resuming = resume && resumable_case_file(path, label.id, spec);
     std::unique_ptr<CaseWriter> writer;
     try {
         CaseWriterOptions options;
@@ -55,10 +78,17 @@ study::CaseResult run_study_case(const model::CaseSpec& spec, const std::string&
     study::HistoryRecorder recorder;
     Tee tee(*writer, recorder);
     model::CaseOutcome outcome;
+    model::Checkpoint resumed_from; // the interrupted run's state, when resuming
     const auto t0 = std::chrono::steady_clock::now();
     try {
         model::Simulation simulation(spec);
+        if (resuming) {
+            replay_case_file(path, tee);
+            resumed_from = read_checkpoint(path);
+            simulation.restart_from(resumed_from);
+        }
         outcome = simulation.run(tee, stop);
+        writer->set_checkpoint(simulation.checkpoint());
     } catch (const WriteError& e) {
         // The writer has removed its .part: no file, so a resume runs the case again.
         result.wall_time =
@@ -103,6 +133,10 @@ study::CaseResult run_study_case(const model::CaseSpec& spec, const std::string&
         const auto info = study::metric_info();
         for (std::size_t i = 0; i < info.size(); ++i)
             meta.attributes.emplace_back(std::string("metrics.") + info[i].name, result.metrics[i]);
+        if (resuming) { // where this run took the case over (the datasets are the same)
+            meta.attributes.emplace_back("resume.step", static_cast<double>(resumed_from.step));
+            meta.attributes.emplace_back("resume.time", resumed_from.time);
+        }
         writer->finish(outcome, meta);
     } catch (const std::exception& e) {
         writer->abort();

@@ -275,6 +275,8 @@ CaseOutcome Simulation::run(Observer& observer, const std::atomic<bool>* stop) {
     const double max_alpha = m_spec.solver.divergence.max_alpha_deg * k_deg;
     const double max_H = m_spec.solver.divergence.max_H;
     StepLoads before; // the step that ended at the current time
+    // 0, or a restart's step with its state, wake and loads in place (checkpoint.cpp).
+    const std::int64_t first_step = resume(s, before);
 
     auto kin_of = [&](double t, const SectionState& st) {
         if (!m_aeroelastic) return prescribed(t);
@@ -311,16 +313,18 @@ CaseOutcome Simulation::run(Observer& observer, const std::atomic<bool>* stop) {
         return o;
     };
 
-    for (std::int64_t step = 0; step <= m_steps; ++step) {
+    for (std::int64_t step = first_step; step <= m_steps; ++step) {
         const double t = static_cast<double>(step) * dt;
         if (stop != nullptr && stop->load(std::memory_order_relaxed)) {
             out.status = CaseStatus::interrupted;
             out.message = "interrupted at t = " + fmt_double(t) + " s";
             out.steps = step;
+            save_checkpoint(step, s, before, false);
             return out;
         }
         if (!m_stage_kutta) shed(t, s); // the paper's fixed-position scheme: shed, then freeze
-        const StageResult r1 = evaluate(t, s, m_x.data(), m_z.data(), m_stage_kutta && step > 0);
+        const StageResult r1 =
+            evaluate(t, s, m_x.data(), m_z.data(), m_stage_kutta && step > m_nascent_from);
         const bool last = step == m_steps;
         const bool record = step % hist_every == 0 || last;
         if ((wake_every > 0 && step % wake_every == 0) || last) {
@@ -334,6 +338,7 @@ CaseOutcome Simulation::run(Observer& observer, const std::atomic<bool>* stop) {
             out.message = "state or loads not finite at t = " + fmt_double(t) + " s";
             out.steps = step;
             observer.history(sample(t, r1, before, StepLoads{}));
+            save_checkpoint(step, s, before, !m_stage_kutta);
             return out;
         }
         if (m_aeroelastic) {
@@ -347,11 +352,13 @@ CaseOutcome Simulation::run(Observer& observer, const std::atomic<bool>* stop) {
                     " passed the divergence bound at t = " + fmt_double(t) + " s";
                 out.steps = step;
                 observer.history(sample(t, r1, before, StepLoads{}));
+                save_checkpoint(step, s, before, !m_stage_kutta);
                 return out;
             }
         }
         if (last) {
             observer.history(sample(t, r1, before, StepLoads{}));
+            save_checkpoint(step, s, before, !m_stage_kutta);
             break;
         }
 

@@ -4,6 +4,7 @@
 // renamed to `<path>` only by finish(). A file at `<path>` is therefore always complete; a
 // `.part` is never to be trusted (abort() and the destructor remove it).
 
+#include "wakesweep/model/checkpoint.hpp"
 #include "wakesweep/model/observer.hpp"
 
 #include <cstddef>
@@ -64,6 +65,10 @@ class CaseWriter final : public model::Observer {
     void history(const model::HistorySample& sample) override;
     // x, z and gamma must have one length (std::invalid_argument otherwise).
     void wake(const model::WakeSnapshot& snapshot) override;
+
+    // The state to store as group `checkpoint` (docs/case-file.md), written last by finish().
+    // Without it (a simulation that failed before its first step) the file has no such group.
+    void set_checkpoint(const model::Checkpoint& checkpoint);
 
     // Writes the buffers and the attributes, closes the file and renames `<path>.part` to
     // `<path>` (replacing an older `<path>`). On failure throws and removes the .part.

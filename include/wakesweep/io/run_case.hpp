@@ -5,6 +5,7 @@
 
 #include "wakesweep/io/case_writer.hpp"
 #include "wakesweep/model/case_spec.hpp"
+#include "wakesweep/model/checkpoint.hpp"
 #include "wakesweep/model/observer.hpp"
 
 #include <atomic>
@@ -19,6 +20,9 @@ struct RunCaseOptions {
     std::vector<std::pair<std::string, AttributeValue>> attributes;
     const std::atomic<bool>* stop = nullptr; // polled every step; set by SIGINT/SIGTERM
     bool durable = true;                     // fsync before the rename
+    // Continue from this state (wakesweep case --restart) instead of motion.initial; the
+    // caller has checked model::restart_conflict. Null: from t = 0.
+    const model::Checkpoint* restart = nullptr;
 };
 
 // Simulates `spec` and writes `path` (through `path`.part). Returns the outcome; throws only

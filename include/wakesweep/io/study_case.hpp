@@ -29,9 +29,21 @@ struct StudyCaseLabel {
 // Simulates `spec` and writes `path` (via `path`.part). A failure inside the simulation is
 // recorded in the file (status failed); when the file itself cannot be written the result is
 // status failed with the reason and no file is left. Never throws for either.
+// resume: when `path` holds this case interrupted (resumable_case_file), the run continues
+// from its checkpoint, its histories and snapshots copied first, so that the file ends as the
+// uninterrupted run's; otherwise (or resume false: --force) it runs from t = 0.
 study::CaseResult run_study_case(const model::CaseSpec& spec, const std::string& path,
                                  const StudyCaseLabel& label,
-                                 const std::atomic<bool>* stop = nullptr, bool durable = true);
+                                 const std::atomic<bool>* stop = nullptr, bool durable = true,
+                                 bool resume = true);
+
+// Whether `path` is an interrupted run of case `hash` = `spec` that a resume may continue: a
+// finished case file (renamed from its .part, so whole) of status interrupted, this case_hash,
+// written by this build (io::build_id: the same numerics), reading back whole (checksums),
+// with a checkpoint group and the same resolved config as `spec` (solver.threads aside).
+// Never throws: anything else gives false, and the case runs from t = 0.
+bool resumable_case_file(const std::string& path, const std::string& hash,
+                         const model::CaseSpec& spec) noexcept;
 
 // The stored row of case `index` if the file at `path` can be trusted: it opens as a finished
 // case file (io::read_case_info ok), its status is one of the four, and its case_hash is

@@ -6,11 +6,13 @@
 
 #include "wakesweep/model/aerodynamics.hpp"
 #include "wakesweep/model/case_spec.hpp"
+#include "wakesweep/model/checkpoint.hpp"
 #include "wakesweep/model/observer.hpp"
 
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 namespace wakesweep::model {
@@ -44,6 +46,13 @@ class Simulation {
     double mass() const { return m_mass; }
     double inertia() const { return m_inertia; }
 
+    // Checkpoint and restart (checkpoint.hpp, src/model/checkpoint.cpp). restart_from: the next
+    // run() starts from `c` (its step, state and wake) instead of motion.initial; the caller
+    // checks restart_conflict() first. checkpoint(): the state where the last run() ended
+    // (step 0 before any run).
+    void restart_from(const Checkpoint& c);
+    const Checkpoint& checkpoint() const { return m_checkpoint; }
+
   private:
     StageResult evaluate(double t, const SectionState& s, double* x, double* z, bool nascent_zero);
     PlateKinematics prescribed(double t) const;
@@ -59,6 +68,13 @@ class Simulation {
     HistorySample sample(double t, const StageResult& r, const StepLoads& before,
                          const StepLoads& after) const;
     std::size_t n_all() const { return m_n_free + (m_stage_kutta ? 1 : 0); }
+    // The first step of run(): 0, or the restart's step with its state, wake and loads put in
+    // place (checkpoint.cpp).
+    std::int64_t resume(SectionState& s, StepLoads& before);
+    // Records the state at the start of `step` (released: the fixed-position scheme has already
+    // released this step's vortex, which the checkpoint leaves out).
+    void save_checkpoint(std::int64_t step, const SectionState& s, const StepLoads& before,
+                         bool released);
 
     CaseSpec m_spec;
     FlowParams m_flow;
@@ -78,6 +94,10 @@ class Simulation {
     std::vector<double> m_x0, m_z0, m_xs, m_zs, m_ax, m_az; // Runge-Kutta buffers
     WakeEvaluator m_eval;
     WakeEvaluator::Input m_input{};
+
+    std::optional<Checkpoint> m_restart; // where the next run() starts
+    Checkpoint m_checkpoint;             // where the last run() ended
+    std::int64_t m_nascent_from = 0;     // steps after this one start with a zero nascent vortex
 };
 
 } // namespace wakesweep::model
