@@ -244,3 +244,29 @@ output: {history_every: 1, wake_every: 20}
     # the impulse: the plate starts moving up at 2 m/s from 0.0167 m
     assert case["Hz"][0] == pytest.approx(0.0167) and case["Hz_dot"][0] == pytest.approx(2.0)
     assert case["Hz"].max() > 0.0167 + 0.01
+
+
+@pytest.mark.parametrize("engine", ["netcdf4", "h5netcdf"])
+def test_checkpoint_group_opens_as_netcdf(sudden_start, aeroelastic_cases, engine):
+    # Group `checkpoint` (docs/case-file.md): the final state, readable by netCDF-4 readers
+    # beside the histories; its vortices are the last snapshot's (stage Kutta: all but the
+    # nascent one, which is the snapshot's last entry).
+    xr = pytest.importorskip("xarray", reason="xarray not installed (optional)")
+    module = {"netcdf4": "netCDF4", "h5netcdf": "h5netcdf"}[engine]
+    pytest.importorskip(module, reason=f"{module} not installed (optional)")
+    for path in [sudden_start, aeroelastic_cases[1][2]]:
+        root = xr.open_dataset(path, engine=engine)
+        ck = xr.open_dataset(path, group="checkpoint", engine=engine)
+        wake = xr.open_dataset(path, group="wake", engine=engine)
+        assert set(ck.data_vars) == {"x", "z", "gamma"}
+        assert ck["x"].dims == ("vortex",)
+        n = ck.sizes["vortex"]
+        assert n == int(root["n_vortices"].values[-1]) - 1
+        assert int(ck.attrs["step"]) == int(root.attrs["steps"])
+        assert ck.attrs["time"] == root["time"].values[-1]
+        assert ck.attrs["alpha"] == root["alpha"].values[-1]
+        last = slice(int(wake["count"].values[:-1].sum()), None)
+        np.testing.assert_array_equal(ck["gamma"].values, wake["gamma"].values[last][:n])
+        assert ck.attrs["nascent_gamma"] == 0.0
+        for ds in (root, ck, wake):
+            ds.close()

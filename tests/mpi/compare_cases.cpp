@@ -1,6 +1,7 @@
 // Compares the case files of two study output directories dataset by dataset, bit for bit:
-// every dataset of the root group (time histories) and of group `wake` (snapshots), plus the
-// status, message and steps attributes. Attributes that record how a case was run (wall_time,
+// every dataset of the root group (time histories), of group `wake` (snapshots) and of group
+// `checkpoint` (the final state, with its attributes), plus the status, message and steps
+// attributes. Attributes that record how a case was run (wall_time,
 // the config's solver.threads) are not compared. Exit 0 when all match, 1 otherwise.
 //   wakesweep_compare_cases DIR_A DIR_B
 #include "wakesweep/io/hdf5.hpp"
@@ -89,18 +90,32 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "%s: steps differ\n", name.c_str());
             ++failures;
         }
-        std::vector<std::string> paths = datasets(fa, "/");
-        const std::vector<std::string> wake = datasets(fa, "/wake");
-        paths.insert(paths.end(), wake.begin(), wake.end());
-        if (paths != [&] {
-                std::vector<std::string> pb = datasets(fb, "/");
-                const std::vector<std::string> wb = datasets(fb, "/wake");
-                pb.insert(pb.end(), wb.begin(), wb.end());
-                return pb;
-            }()) {
+        const auto all_datasets = [](const hdf5::File& f) {
+            std::vector<std::string> out = datasets(f, "/");
+            for (const char* group : {"/wake", "/checkpoint"}) {
+                if (!f.has_link(group + 1)) continue;
+                const std::vector<std::string> more = datasets(f, group);
+                out.insert(out.end(), more.begin(), more.end());
+            }
+            return out;
+        };
+        const std::vector<std::string> paths = all_datasets(fa);
+        if (paths != all_datasets(fb)) {
             std::fprintf(stderr, "%s: different datasets\n", name.c_str());
             ++failures;
             continue;
+        }
+        if (fa.has_link("checkpoint")) {
+            const hdf5::Group ca = fa.open_group("checkpoint"), cb = fb.open_group("checkpoint");
+            for (const std::string& attribute : ca.attribute_names()) {
+                const double x = ca.double_attribute(attribute);
+                const double y = cb.has_attribute(attribute) ? cb.double_attribute(attribute) : 0.0;
+                if (!cb.has_attribute(attribute) || std::memcmp(&x, &y, sizeof x) != 0) {
+                    std::fprintf(stderr, "%s: checkpoint attribute %s differs\n", name.c_str(),
+                                 attribute.c_str());
+                    ++failures;
+                }
+            }
         }
         for (const std::string& path : paths) {
             ++compared;

@@ -5,8 +5,9 @@
 #                 -j 2` (threads inside ranks); every case dataset must match bit for bit, and
 #                 a second mpirun must skip every case.
 # MODE sigterm:   SIGTERM to the ranks while the study runs (exit 3, index written), then a
-#                 resume under mpirun; every case final, finished ones not re-run, and the
-#                 results bit-identical to an uninterrupted -j 1 run.
+#                 resume under mpirun; every case final, finished ones not re-run, the
+#                 interrupted ones continued from their checkpoints (attribute resume.step),
+#                 and the results bit-identical to an uninterrupted -j 1 run.
 # MODE flutter:   a flutter study (tests/engine/data/flutter_flat.yaml) under `mpirun -np 3`:
 #                 the root broadcasts each round's samples, so every rank asks for the same
 #                 next round; cases and boundary (flutter.csv) must equal a -j 1 run's, and a
@@ -59,12 +60,26 @@ sigterm)
     grep -q "stopped with" "$work/first.log" || fail "no interruption reported"
     [ -f "$work/out/summary.csv" ] || fail "no index after SIGTERM"
     grep -q ",interrupted," "$work/out/summary.csv" || fail "no interrupted case in the index"
+    # Every interrupted case (on whichever rank) wrote its checkpoint.
+    interrupted=0
+    for f in "$work"/out/cases/*.h5; do
+        h5dump -a /status "$f" 2> /dev/null | grep -q '"interrupted"' || continue
+        interrupted=$((interrupted + 1))
+        h5dump -a /checkpoint/step "$f" > /dev/null 2>&1 || fail "$f: interrupted without checkpoint"
+    done
+    [ "$interrupted" -ge 1 ] || fail "no interrupted case file"
     $mpi -np 3 "$wakesweep" run "$work/long.yaml" -o "$work/out" -j 1 > "$work/resume.log" 2>&1 \
         || fail "resume under mpirun (see $work/resume.log)"
     grep -q "12 cases in the study: .* 0 failed, 0 interrupted, 0 pending" "$work/resume.log" \
         || fail "not every case final after the resume"
     skipped=$(sed -n 's/.* \([0-9]*\) skipped.*/\1/p' "$work/resume.log")
     [ "$skipped" -ge 3 ] || fail "the resume re-ran finished cases (skipped $skipped)"
+    resumed=0
+    for f in "$work"/out/cases/*.h5; do
+        h5dump -a /resume.step "$f" > /dev/null 2>&1 && resumed=$((resumed + 1))
+    done
+    [ "$resumed" -eq "$interrupted" ] \
+        || fail "$resumed of $interrupted interrupted cases continued from their checkpoints"
     "$wakesweep" run "$work/long.yaml" -o "$work/j1" -j 1 > "$work/j1.log" 2>&1 || fail "-j 1 reference"
     "$compare" "$work/j1" "$work/out" || fail "interrupted-and-resumed results differ from -j 1"
     ;;
