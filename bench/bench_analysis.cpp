@@ -74,7 +74,7 @@ void bench_metrics(benchmark::State& state) {
         h.Hx.push_back(1e-6 * std::cos(2 * M_PI * 12.5 * h.time.back()));
     }
     const model::CaseSpec c = paper_section(22.9);
-    const study::LinearSpeeds linear = study::linear_speeds(c);
+    const model::LinearReference linear = *model::linear_reference(c);
     for (auto _ : state) benchmark::DoNotOptimize(study::compute_metrics(c, h, linear));
 }
 

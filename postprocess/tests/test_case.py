@@ -156,7 +156,7 @@ def test_aeroelastic_case_attributes(aeroelastic_cases):
     # nose up (paper Sec. V.B: H_z,ss = 0.0167 m, alpha_ss = 5.96 deg at 10 m/s).
     assert 0.005 < plain["Hz"].max() < 0.04
     assert np.degrees(plain["alpha"]).max() > 5.5
-    for key, value in plain.attrs.items():  # extras such as linear.flutter_speed, when written
+    for key, value in plain.attrs.items():  # extras such as linear.flutter_speed_p, when written
         if key.startswith("linear.lco_"):  # describing-function cycle: NaN on linear springs
             assert isinstance(value, float) and np.isnan(value)
         elif key.startswith("linear."):

@@ -131,8 +131,8 @@ def test_report_with_an_index_and_a_flutter_boundary(aeroelastic_cases, tmp_path
                        "alpha_damping_ratio": "1"},
                 flutter={"section.mu": [0.05, 0.1], "flutter_speed": [25.0, 22.0],
                          "flutter_speed_uncertainty": [0.2, 0.2],
-                         "flutter_frequency_hz": [3.9, 3.7], "linear_flutter_speed": [24.8, 21.9],
-                         "linear_flutter_frequency_hz": [3.85, 3.72], "ratio": [1.008, 1.005]})
+                         "flutter_frequency_hz": [3.9, 3.7], "linear_flutter_speed_pk": [24.8, 21.9],
+                         "linear_flutter_frequency_hz_pk": [3.85, 3.72], "ratio": [1.008, 1.005]})
     assert cli.main(["report", str(study), "-q"]) == 0
     figs = sorted(p.name for p in (study / "figures").glob("*.png"))
     assert figs == ["flutter_map.png", "histories_1_pitch.png", "scatter_flow.u_inf.png",

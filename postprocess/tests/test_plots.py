@@ -107,7 +107,7 @@ def _flutter_frame():
     return pd.DataFrame({"point": [0, 1, 2], "section.mu": mu,
                          "flutter_speed": lin * 1.01, "flutter_speed_uncertainty": [0.1] * 3,
                          "flutter_frequency_hz": [3.5, 3.6, 3.4],
-                         "linear_flutter_speed": lin, "linear_flutter_frequency_hz": [3.4] * 3,
+                         "linear_flutter_speed_pk": lin, "linear_flutter_frequency_hz_pk": [3.4] * 3,
                          "ratio": [1.01] * 3})
 
 

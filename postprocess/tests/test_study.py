@@ -36,7 +36,7 @@ def _write_index(path, with_flutter=True):
             pdim = g.create_dataset("point", shape=(2,), dtype="f4")
             pdim.make_scale(b"This is a netCDF dimension but not a netCDF variable.         2")
             for name, values in {"section.mu": [0.05, 0.1], "flutter_speed": [25.0, 22.0],
-                                 "linear_flutter_speed": [24.8, 21.9]}.items():
+                                 "linear_flutter_speed_pk": [24.8, 21.9]}.items():
                 d = g.create_dataset(name, data=np.array(values))
                 d.dims[0].attach_scale(pdim)
 
@@ -54,7 +54,7 @@ def test_load_study_from_index(tmp_path):
     # the index file itself works too
     assert ws.load_study(tmp_path / "study.h5").equals(df)
     fl = ws.load_flutter(tmp_path)
-    assert list(fl.columns) == ["section.mu", "flutter_speed", "linear_flutter_speed"]
+    assert list(fl.columns) == ["section.mu", "flutter_speed", "linear_flutter_speed_pk"]
     assert fl["flutter_speed"].tolist() == [25.0, 22.0]
 
 
@@ -84,7 +84,7 @@ def test_netcdf4_written_by_xarray(tmp_path):
     table = xr.Dataset({"id": ("case", ["c0", "c1"]), "status": ("case", ["completed"] * 2),
                         "flow.u_inf": ("case", [10.0, 12.5]), "max_Hz": ("case", [0.1, 0.2])})
     table.to_netcdf(path, engine="netcdf4")
-    xr.Dataset({"flutter_speed": ("point", [21.0]), "linear_flutter_speed": ("point", [20.9]),
+    xr.Dataset({"flutter_speed": ("point", [21.0]), "linear_flutter_speed_pk": ("point", [20.9]),
                 "ratio": ("point", [21.0 / 20.9])}).to_netcdf(path, mode="a", group="flutter",
                                                             engine="netcdf4")
     df = ws.load_study(tmp_path)
@@ -150,8 +150,9 @@ def test_real_study_directory(tmp_path):
         assert case.attrs["steps"] == row["steps"] == 100
         assert row["Hz_final"] == pytest.approx(case["Hz"][-1], rel=1e-12)
         assert row["alpha_final"] == pytest.approx(case["alpha"][-1], rel=1e-12)
-        if "linear.flutter_speed" in case.attrs:
-            assert row["linear_flutter_speed"] == pytest.approx(case.attrs["linear.flutter_speed"])
+        if "linear.flutter_speed_p" in case.attrs:
+            assert row["linear_flutter_speed_p"] == pytest.approx(
+                case.attrs["linear.flutter_speed_p"])
     # the CSV holds the same table
     csv = pd.read_csv(out / "summary.csv")
     assert csv["id"].tolist() == df["id"].tolist()
@@ -196,7 +197,7 @@ def test_flutter_study_from_the_cpp_tool(ws_cli, tmp_path):
     assert list(fl["status"]) == ["found", "found"]
     assert list(fl["kind"]) == ["flutter", "flutter"]
     assert fl.attrs["units"]["flutter_speed"] == "m/s"
-    ratio = fl["flutter_speed"] / fl["linear_flutter_speed"]
+    ratio = fl["flutter_speed"] / fl["linear_flutter_speed_pk"]
     assert ((ratio - 1.0).abs() < 0.05).all()
     assert (fl["flutter_speed_low"] <= fl["flutter_speed"]).all()
     assert (fl["flutter_speed"] <= fl["flutter_speed_high"]).all()

@@ -278,7 +278,7 @@ def test_html_report_has_the_flutter_table(aeroelastic_cases, tmp_path):
                  "flow.u_inf": [10.0, 15.0], "Hz_steady": [0.0167, 0.045]},
                 units={"flow.u_inf": "m/s", "Hz_steady": "m"},
                 flutter={"section.mu": [0.05, 0.1], "flutter_speed": [25.0, 22.0],
-                         "linear_flutter_speed": [24.8, 21.9], "ratio": [1.008, 1.005]},
+                         "linear_flutter_speed_pk": [24.8, 21.9], "ratio": [1.008, 1.005]},
                 flutter_units={"flutter_speed": "m/s"})
     ws.write_report(study, log=lambda *_: None, animation=False, xdmf=False)
     page = _Page()

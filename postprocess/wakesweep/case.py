@@ -6,7 +6,7 @@ installed; with xarray the histories come back as an ``xarray.Dataset`` on the c
 Both carry
 
 - ``.attrs``: the root attributes (``status``, ``message``, ``steps``, ``config``, and the extras
-  such as ``case_id``, ``case_hash``, ``linear.flutter_speed`` [m/s] ...), text decoded;
+  such as ``case_id``, ``case_hash``, ``linear.flutter_speed_p`` [m/s] ...), text decoded;
 - ``.params``: the ``parameters`` group, a read-only mapping keyed by the dotted YAML keys
   (``params["section.sigma"]``); numbers are floats, text ``null`` is ``None``, ``true``/``false``
   are bools, other text stays text.

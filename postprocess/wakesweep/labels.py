@@ -69,7 +69,11 @@ _METRIC_WORDS = {"steady": "steady", "peak": "peak", "final": "final",
 
 def column_symbol(key: str) -> str:
     """A readable name of a study column: 'α steady' for alpha_steady, 'u∞' for flow.u_inf,
-    'linear flutter speed' for linear_flutter_speed."""
+    'linear flutter speed (p-k)' for linear_flutter_speed_pk (the suffix _p or _pk names the
+    linear method)."""
+    for suffix, method in (("_pk", "p-k"), ("_p", "p")):
+        if key.startswith("linear_") and key.endswith(suffix):
+            return f"{column_symbol(key[:-len(suffix)])} ({method})"
     if key in PARAM_LABELS or key.replace("__", ".") in PARAM_LABELS:
         return param_symbol_unit(key)[0]
     for var in sorted(HISTORY_LABELS, key=len, reverse=True):
@@ -83,6 +87,8 @@ def column_symbol(key: str) -> str:
 
 def _guess_unit(key: str) -> str:
     last = key.rsplit(".", 1)[-1]
+    if key.startswith(("linear_", "linear.")):  # the suffix names the linear method
+        last = last.removesuffix("_pk").removesuffix("_p")
     if last.endswith("_deg"):
         return "deg"
     if last.endswith("_hz"):

@@ -366,8 +366,8 @@ def _study_frame(obj: Any, loader: Any) -> Any:
 
 
 # Result columns of the flutter table; everything else is a swept parameter.
-_FLUTTER_RESULTS = ("flutter_speed", "flutter_frequency_hz", "linear_flutter_speed",
-                    "linear_flutter_frequency_hz", "ratio")
+_FLUTTER_RESULTS = ("flutter_speed", "flutter_frequency_hz", "linear_flutter_speed_pk",
+                    "linear_flutter_frequency_hz_pk", "ratio")
 
 
 def flutter_parameter_columns(df: "pd.DataFrame") -> list[str]:
@@ -450,7 +450,7 @@ def plot_flutter_map(flutter: "pd.DataFrame | PathLike", x: str | None = None,
             e = _uncertainty(df, name)
             return None if e is None else e[sel][order]
 
-        u, ul = pick("flutter_speed"), pick("linear_flutter_speed")
+        u, ul = pick("flutter_speed"), pick("linear_flutter_speed_pk")
         if u is not None:
             ax_speed.errorbar(xs, u, yerr=err("flutter_speed"), fmt="o-", ms=4, capsize=3,
                               color=color, label="nonlinear free wake (bracket)" + tag)
@@ -470,7 +470,7 @@ def plot_flutter_map(flutter: "pd.DataFrame | PathLike", x: str | None = None,
             ax_ratio.errorbar(xs, 100.0 * (u / ul - 1.0),
                               yerr=None if e is None else 100.0 * e / ul, fmt="o-", ms=4,
                               capsize=3, color=color, label="flutter speed" + tag)
-        f, fl = pick("flutter_frequency_hz"), pick("linear_flutter_frequency_hz")
+        f, fl = pick("flutter_frequency_hz"), pick("linear_flutter_frequency_hz_pk")
         if f is not None:
             ax_freq.errorbar(xs, f, yerr=err("flutter_frequency_hz"), fmt="o-", ms=4,
                              capsize=3, color=color, label="nonlinear free wake" + tag)

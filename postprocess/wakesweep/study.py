@@ -150,7 +150,7 @@ def load_flutter(directory: PathLike) -> pd.DataFrame | None:
     """The flutter boundary of a study (group ``flutter`` of DIR/study.h5, one row per point
     on dimension ``point``): the other swept parameters, ``flutter_speed`` [m/s] and
     ``flutter_frequency_hz`` [Hz] from the nonlinear runs with their bracket uncertainty,
-    ``linear_flutter_speed``, ``linear_flutter_frequency_hz`` (p-k) and ``ratio``.
+    ``linear_flutter_speed_pk``, ``linear_flutter_frequency_hz_pk`` (p-k) and ``ratio``.
     None when the study has no flutter block."""
     index = _study_dir(directory) / "study.h5"
     if not index.exists():

@@ -231,13 +231,13 @@ int run_flutter(const io::Study& s, const fs::path& dir, const RunCases& run_cas
         index.cases = evaluations;
         io::FlutterIndex boundary{&s, search.boundaries, {}};
         for (const io::StudyCase& point : s.cases)
-            boundary.linear.push_back(study::linear_onset(point.spec));
+            boundary.linear.push_back(study::point_linear_reference(point.spec));
         io::write_study_index(dir.string(), index, rows, &boundary);
         std::size_t found = 0;
         for (std::size_t p = 0; p < s.cases.size(); ++p) {
             const study::FlutterBoundary& b = search.boundaries[p];
             found += b.status == study::FlutterStatus::found ? 1 : 0;
-            const study::LinearOnset& linear = boundary.linear[p];
+            const model::LinearReference& linear = boundary.linear[p];
             std::string where;
             for (std::size_t k = 0; k < s.swept_keys.size(); ++k)
                 where += fmt::format("{}{} = {}", where.empty() ? "" : ", ", s.swept_keys[k],
@@ -251,7 +251,7 @@ int run_flutter(const io::Study& s, const fs::path& dir, const RunCases& run_cas
                            std::isfinite(b.frequency_hz) && b.frequency_hz > 0.0
                                ? fmt::format(", {:.4f} Hz", b.frequency_hz)
                                : std::string(),
-                           linear.flutter_speed, linear.divergence_speed,
+                           linear.flutter_speed_pk, linear.divergence_speed,
                            study::onset_ratio(b, linear));
             else
                 fmt::print(": {}", b.message);

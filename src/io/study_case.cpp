@@ -11,7 +11,7 @@
 #include <exception>
 #include <limits>
 #include <memory>
-#include <variant>
+#include <optional>
 
 namespace wakesweep::io {
 
@@ -65,9 +65,7 @@ study::CaseResult run_study_case(const model::CaseSpec& spec, const std::string&
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         result.status = model::CaseStatus::failed;
         result.message = std::string("cannot write the case file: ") + e.what();
-        result.metrics.assign(study::metric_info().size(),
-                              std::numeric_limits<double>::quiet_NaN());
-        return result;
+        return result; // metrics all NaN
     } catch (const std::exception& e) {
         outcome.status = model::CaseStatus::failed;
         outcome.message = std::string("simulation error: ") + e.what();
@@ -80,38 +78,30 @@ study::CaseResult run_study_case(const model::CaseSpec& spec, const std::string&
         CaseMetadata meta;
         meta.config = to_yaml(spec);
         meta.parameters = flatten(spec);
+        // The linear reference, computed once: the linear.* attributes and the metrics' copy.
+        std::optional<model::LinearReference> linear;
         try {
-            meta.attributes = linear_attributes(spec);
+            linear = model::linear_reference(spec);
         } catch (const std::exception&) {
-            meta.attributes.clear(); // no linear reference for this section: the case stands
+            linear.reset(); // no linear reference for this section: the case stands
         }
-        // The metrics take the linear speeds from the attributes just computed (once per case).
-        study::LinearSpeeds linear;
-        for (const auto& [name, value] : meta.attributes) {
-            const double* number = std::get_if<double>(&value);
-            if (number == nullptr) continue;
-            if (name == "linear.flutter_speed") linear.flutter_speed = *number;
-            if (name == "linear.flutter_frequency_hz") linear.flutter_frequency_hz = *number;
-            if (name == "linear.divergence_speed") linear.divergence_speed = *number;
-        }
-        result.metrics = study::compute_metrics(spec, recorder.histories(), linear);
+        if (linear) meta.attributes = linear_attributes(*linear);
+        result.metrics = study::compute_metrics(spec, recorder.histories(),
+                                                linear.value_or(model::LinearReference{}));
         meta.attributes.emplace_back("case_id", label.id);
         meta.attributes.emplace_back("case_hash", label.id);
         meta.attributes.emplace_back("case_index", static_cast<double>(label.index));
         meta.attributes.emplace_back("study", label.study);
         meta.attributes.emplace_back("wall_time", result.wall_time);
-        const auto info = study::metric_info();
-        for (std::size_t i = 0; i < info.size(); ++i)
-            meta.attributes.emplace_back(std::string("metrics.") + info[i].name, result.metrics[i]);
+        study::visit_metrics(result.metrics, [&](const study::MetricInfo& m, double value) {
+            meta.attributes.emplace_back(std::string("metrics.") + m.name, value);
+        });
         writer->finish(outcome, meta);
     } catch (const std::exception& e) {
         writer->abort();
         result.status = model::CaseStatus::failed;
         result.message = std::string("cannot write the case file: ") + e.what();
     }
-    if (result.metrics.empty())
-        result.metrics.assign(study::metric_info().size(),
-                              std::numeric_limits<double>::quiet_NaN());
     return result;
 }
 
@@ -135,8 +125,9 @@ std::optional<study::CaseResult> read_study_case(const std::string& path, std::s
         r.wall_time = number("wall_time");
         const double steps = number("steps");
         r.steps = std::isfinite(steps) ? static_cast<std::int64_t>(steps) : 0;
-        for (const study::MetricInfo& m : study::metric_info())
-            r.metrics.push_back(number(std::string("metrics.") + m.name));
+        study::visit_metrics(r.metrics, [&](const study::MetricInfo& m, double& value) {
+            value = number(std::string("metrics.") + m.name);
+        });
         return r;
     } catch (...) {
         return std::nullopt;

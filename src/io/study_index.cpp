@@ -110,14 +110,16 @@ std::vector<Column> columns(const Study& s,
     out.push_back(std::move(wall));
     out.push_back(std::move(steps));
     swept_columns(s, out);
-    const auto info = study::metric_info();
-    for (std::size_t m = 0; m < info.size(); ++m) {
-        Column c = real_column(info[m].name, info[m].units, info[m].long_name);
-        for (std::size_t i = 0; i < n; ++i) {
-            const std::optional<study::CaseResult>& r = rows[i];
-            c.reals.push_back(r && m < r->metrics.size() ? r->metrics[m] : nan);
-        }
-        out.push_back(std::move(c));
+    const std::size_t first = out.size();
+    const study::Metrics pending; // all NaN
+    study::visit_metrics(pending, [&](const study::MetricInfo& m, double) {
+        out.push_back(real_column(m.name, m.units, m.long_name));
+    });
+    for (std::size_t i = 0; i < n; ++i) {
+        std::size_t column = first;
+        study::visit_metrics(
+            rows[i] ? rows[i]->metrics : pending,
+            [&](const study::MetricInfo&, double value) { out[column++].reals.push_back(value); });
     }
     return out;
 }
@@ -153,9 +155,9 @@ std::vector<Column> flutter_columns(const FlutterIndex& f) {
                             "divergence onset speed from the nonlinear free-wake runs");
     Column dsu = real_column("divergence_speed_uncertainty", "m/s",
                              "largest distance from divergence_speed to the bracket's ends");
-    Column lf = real_column("linear_flutter_speed", "m/s",
+    Column lf = real_column("linear_flutter_speed_pk", "m/s",
                             "flutter speed of the section, p-k method, Theodorsen's C");
-    Column lff = real_column("linear_flutter_frequency_hz", "Hz",
+    Column lff = real_column("linear_flutter_frequency_hz_pk", "Hz",
                              "flutter frequency of the section, p-k method");
     Column ld = real_column("linear_divergence_speed", "m/s",
                             "static divergence speed of the section (linear theory)");
@@ -164,7 +166,7 @@ std::vector<Column> flutter_columns(const FlutterIndex& f) {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     for (std::size_t p = 0; p < s.cases.size(); ++p) {
         const study::FlutterBoundary& b = f.boundaries[p];
-        const study::LinearOnset& linear = f.linear[p];
+        const model::LinearReference& linear = f.linear[p];
         const bool divergence = b.kind == study::OnsetKind::divergence;
         status.texts.push_back(study::to_string(b.status));
         kind.texts.push_back(study::to_string(b.kind));
@@ -178,8 +180,8 @@ std::vector<Column> flutter_columns(const FlutterIndex& f) {
         ffu.reals.push_back(divergence ? nan : b.frequency_uncertainty);
         ds.reals.push_back(divergence ? b.speed : nan);
         dsu.reals.push_back(divergence ? b.uncertainty : nan);
-        lf.reals.push_back(linear.flutter_speed);
-        lff.reals.push_back(linear.flutter_frequency_hz);
+        lf.reals.push_back(linear.flutter_speed_pk);
+        lff.reals.push_back(linear.flutter_frequency_hz_pk);
         ld.reals.push_back(linear.divergence_speed);
         ratio.reals.push_back(study::onset_ratio(b, linear));
     }

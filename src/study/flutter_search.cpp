@@ -1,9 +1,7 @@
 #include "wakesweep/study/flutter_search.hpp"
 
-#include "wakesweep/model/conformal_map.hpp"
-#include "wakesweep/model/flutter.hpp"
+#include "wakesweep/model/linear_reference.hpp"
 #include "wakesweep/study/doe.hpp"
-#include "wakesweep/study/metrics.hpp"
 
 #include <fmt/core.h>
 
@@ -17,19 +15,14 @@ namespace {
 
 constexpr double k_nan = std::numeric_limits<double>::quiet_NaN();
 
-double metric(const CaseResult& row, const char* name) {
-    const std::size_t i = metric_position(name);
-    return i < row.metrics.size() ? row.metrics[i] : k_nan;
-}
-
 } // namespace
 
 FlutterSample flutter_sample(const CaseResult& row, double speed) {
     FlutterSample s;
     s.speed = speed;
     s.status = row.status;
-    s.decay_rate = metric(row, "response_decay_rate");
-    s.frequency_hz = metric(row, "response_frequency_hz");
+    s.decay_rate = row.metrics.response_decay_rate;
+    s.frequency_hz = row.metrics.response_frequency_hz;
     s.message = row.message;
     return s;
 }
@@ -230,25 +223,19 @@ void FlutterPointSearch::update() {
     r.message = "searching: " + bracket;
 }
 
-LinearOnset linear_onset(const model::CaseSpec& spec) {
-    LinearOnset out;
-    if (spec.motion.type != model::MotionType::aeroelastic) return out;
+model::LinearReference point_linear_reference(const model::CaseSpec& spec) {
     try {
-        const model::TypicalSection section = model::typical_section(spec);
-        const double scale = section.b * section.omega_alpha; // U = V b omega_alpha
-        const model::FlutterPoint pk = model::flutter_pk(section);
-        out.flutter_speed = pk.speed * scale;
-        out.flutter_frequency_hz = pk.frequency * section.omega_alpha / (2.0 * model::k_pi);
-        out.divergence_speed = model::divergence_speed(section) * scale;
+        if (const std::optional<model::LinearReference> r = model::linear_reference(spec))
+            return *r;
     } catch (const std::exception&) {
         // no linear reference for this section: NaN
     }
-    return out;
+    return {};
 }
 
-double onset_ratio(const FlutterBoundary& b, const LinearOnset& linear) {
+double onset_ratio(const FlutterBoundary& b, const model::LinearReference& linear) {
     if (b.status != FlutterStatus::found && b.status != FlutterStatus::unconverged) return k_nan;
-    if (b.kind == OnsetKind::flutter) return b.speed / linear.flutter_speed;
+    if (b.kind == OnsetKind::flutter) return b.speed / linear.flutter_speed_pk;
     if (b.kind == OnsetKind::divergence) return b.speed / linear.divergence_speed;
     return k_nan;
 }

@@ -1,6 +1,5 @@
 #include "wakesweep/study/metrics.hpp"
 
-#include "wakesweep/model/flutter.hpp"
 #include "wakesweep/study/signal_analysis.hpp"
 
 #include <array>
@@ -11,37 +10,6 @@
 namespace wakesweep::study {
 
 namespace {
-
-constexpr double k_nan = std::numeric_limits<double>::quiet_NaN();
-
-constexpr std::array<MetricInfo, 20> k_metrics{{
-    {"Hx_final", "m", "last stored midchord position along x"},
-    {"Hx_steady", "m", "steady Hx: c0 of a c0 + c1/t least-squares fit over the last third"},
-    {"Hx_peak", "m", "largest |Hx| over the record"},
-    {"Hz_final", "m", "last stored midchord position along z (up)"},
-    {"Hz_steady", "m", "steady Hz: c0 of a c0 + c1/t least-squares fit over the last third"},
-    {"Hz_peak", "m", "largest |Hz| over the record"},
-    {"alpha_final", "rad", "last stored angle of attack, nose up positive"},
-    {"alpha_steady", "rad",
-     "steady alpha: c0 of a c0 + c1/t least-squares fit over the last third"},
-    {"alpha_peak", "rad", "largest |alpha| over the record"},
-    {"Hx_frequency_hz", "Hz", "frequency of the dominant damped-sinusoid mode of Hx (lag free)"},
-    {"Hx_damping_ratio", "1", "damping ratio of the dominant mode of Hx (negative grows)"},
-    {"Hz_frequency_hz", "Hz", "frequency of the dominant damped-sinusoid mode of Hz (plunge free)"},
-    {"Hz_damping_ratio", "1", "damping ratio of the dominant mode of Hz (negative grows)"},
-    {"alpha_frequency_hz", "Hz",
-     "frequency of the dominant damped-sinusoid mode of alpha (pitch free)"},
-    {"alpha_damping_ratio", "1", "damping ratio of the dominant mode of alpha (negative grows)"},
-    {"response_decay_rate", "1/s",
-     "decay rate of the least-damped mode of plunge and pitch over the second half of the "
-     "record (negative grows)"},
-    {"response_frequency_hz", "Hz",
-     "frequency of the least-damped mode of plunge and pitch (0: aperiodic, a static drift)"},
-    {"linear_flutter_speed", "m/s",
-     "flutter speed of the section, exact p method with Theodorsen's C (linear theory)"},
-    {"linear_flutter_frequency_hz", "Hz", "frequency at the linear flutter speed"},
-    {"linear_divergence_speed", "m/s", "static divergence speed of the section (linear theory)"},
-}};
 
 // The three histories (Hx, Hz, alpha) on a uniform grid, each resampled once for every metric
 // that needs it; status invalid_argument for a history whose length is not the time's.
@@ -55,10 +23,28 @@ Uniform resample_all(const Histories& h) {
     return out;
 }
 
-void history_metrics(std::span<const double> q, const ResampledSignal& r, double* out) {
-    out[0] = out[1] = out[2] = k_nan;
+// The fields of one degree of freedom (in resample_all's order: Hx, Hz, alpha).
+struct DofFields {
+    double Metrics::*final_value;
+    double Metrics::*steady;
+    double Metrics::*peak;
+    double Metrics::*frequency_hz;
+    double Metrics::*damping_ratio;
+};
+constexpr std::array<DofFields, 3> k_dof_fields{{
+    {&Metrics::Hx_final, &Metrics::Hx_steady, &Metrics::Hx_peak, &Metrics::Hx_frequency_hz,
+     &Metrics::Hx_damping_ratio},
+    {&Metrics::Hz_final, &Metrics::Hz_steady, &Metrics::Hz_peak, &Metrics::Hz_frequency_hz,
+     &Metrics::Hz_damping_ratio},
+    {&Metrics::alpha_final, &Metrics::alpha_steady, &Metrics::alpha_peak,
+     &Metrics::alpha_frequency_hz, &Metrics::alpha_damping_ratio},
+}};
+
+// q_final, q_steady, q_peak of one history.
+void history_metrics(std::span<const double> q, const ResampledSignal& r, const DofFields& f,
+                     Metrics& out) {
     if (q.empty()) return;
-    out[0] = q.back();
+    out.*f.final_value = q.back();
     if (r.status != FitStatus::ok) return;
     const UniformSignal s = r.view();
     const double t_last = s.t0 + s.dt * static_cast<double>(s.values.size() - 1);
@@ -68,19 +54,19 @@ void history_metrics(std::span<const double> q, const ResampledSignal& r, double
     tail.inverse_powers = 1;
     const InverseTailFit fit = fit_inverse_tail(s, tail);
     if (fit.status == FitStatus::ok || fit.status == FitStatus::constant_signal)
-        out[1] = fit.steady_value;
-    out[2] = peak_deviation(s, 0.0).value;
+        out.*f.steady = fit.steady_value;
+    out.*f.peak = peak_deviation(s, 0.0).value;
 }
 
-void mode_metrics(const ResampledSignal& r, double* out) {
-    out[0] = out[1] = k_nan;
+// q_frequency_hz, q_damping_ratio of one history.
+void mode_metrics(const ResampledSignal& r, const DofFields& f, Metrics& out) {
     if (r.status != FitStatus::ok) return;
     ModeFitOptions options;
     options.non_finite = NonFinitePolicy::truncate;
     const ModeFit fit = fit_damped_modes(r.view(), options);
     if (const std::optional<DampedMode> mode = dominant_mode(fit)) {
-        out[0] = mode->frequency_hz;
-        out[1] = mode->damping_ratio;
+        out.*f.frequency_hz = mode->frequency_hz;
+        out.*f.damping_ratio = mode->damping_ratio;
     }
 }
 
@@ -117,13 +103,13 @@ std::optional<DampedMode> least_damped_response(const model::CaseSpec& spec, con
 }
 
 std::span<const MetricInfo> metric_info() {
-    return k_metrics;
-}
-
-std::size_t metric_position(std::string_view name) {
-    for (std::size_t i = 0; i < k_metrics.size(); ++i)
-        if (name == k_metrics[i].name) return i;
-    return k_metrics.size();
+    static const std::vector<MetricInfo> info = [] {
+        std::vector<MetricInfo> out;
+        const Metrics none;
+        visit_metrics(none, [&](const MetricInfo& m, double) { out.push_back(m); });
+        return out;
+    }();
+    return info;
 }
 
 void HistoryRecorder::history(const model::HistorySample& sample) {
@@ -133,23 +119,9 @@ void HistoryRecorder::history(const model::HistorySample& sample) {
     m_histories.alpha.push_back(sample.alpha);
 }
 
-LinearSpeeds linear_speeds(const model::CaseSpec& spec) {
-    LinearSpeeds out;
-    if (spec.motion.type != model::MotionType::aeroelastic) return out;
-    try {
-        const model::LinearResults linear = model::linear_results(spec);
-        out.flutter_speed = linear.flutter_speed;
-        out.flutter_frequency_hz = linear.flutter_frequency_hz;
-        out.divergence_speed = linear.divergence_speed;
-    } catch (const std::exception&) {
-        // no linear reference for this section: NaN
-    }
-    return out;
-}
-
-std::vector<double> compute_metrics(const model::CaseSpec& spec, const Histories& h,
-                                    const LinearSpeeds& linear) {
-    std::vector<double> out(k_metrics.size(), k_nan);
+Metrics compute_metrics(const model::CaseSpec& spec, const Histories& h,
+                        const model::LinearReference& linear) {
+    Metrics out;
     try {
         const std::span<const double> series[3] = {h.Hx, h.Hz, h.alpha};
         const bool aeroelastic = spec.motion.type == model::MotionType::aeroelastic;
@@ -157,18 +129,18 @@ std::vector<double> compute_metrics(const model::CaseSpec& spec, const Histories
         const Uniform uniform = resample_all(h);
         for (std::size_t d = 0; d < 3; ++d) {
             if (series[d].size() != h.time.size()) continue;
-            history_metrics(series[d], uniform[d], &out[3 * d]);
-            if (aeroelastic && free[d]) mode_metrics(uniform[d], &out[9 + 2 * d]);
+            history_metrics(series[d], uniform[d], k_dof_fields[d], out);
+            if (aeroelastic && free[d]) mode_metrics(uniform[d], k_dof_fields[d], out);
         }
         if (aeroelastic) {
             if (const std::optional<DampedMode> mode = least_damped(spec, uniform)) {
-                out[15] = mode->decay_rate;
-                out[16] = mode->frequency_hz;
+                out.response_decay_rate = mode->decay_rate;
+                out.response_frequency_hz = mode->frequency_hz;
             }
         }
-        out[17] = linear.flutter_speed;
-        out[18] = linear.flutter_frequency_hz;
-        out[19] = linear.divergence_speed;
+        out.linear_flutter_speed_p = linear.flutter_speed_p;
+        out.linear_flutter_frequency_hz_p = linear.flutter_frequency_hz_p;
+        out.linear_divergence_speed = linear.divergence_speed;
     } catch (const std::exception&) {
         // A metric that cannot be computed stays NaN; the case's own status is what counts.
     }

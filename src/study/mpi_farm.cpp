@@ -54,8 +54,7 @@ class Packer {
         put(r.wall_time);
         put(r.steps);
         put_string(r.message);
-        put(static_cast<std::uint64_t>(r.metrics.size()));
-        for (const double m : r.metrics) put(m);
+        visit_metrics(r.metrics, [&](const MetricInfo&, double value) { put(value); });
     }
     const std::string& bytes() const noexcept { return m_bytes; }
 
@@ -89,9 +88,7 @@ class Unpacker {
         r.wall_time = get<double>();
         r.steps = get<std::int64_t>();
         r.message = get_string();
-        const auto n = static_cast<std::size_t>(get<std::uint64_t>());
-        r.metrics.reserve(n);
-        for (std::size_t i = 0; i < n; ++i) r.metrics.push_back(get<double>());
+        visit_metrics(r.metrics, [&](const MetricInfo&, double& value) { value = get<double>(); });
         return r;
     }
 

@@ -488,7 +488,7 @@ TEST_CASE("a flutter study searches each point with ordinary cases and resumes w
         CHECK(group.open_dataset("point").is_scale());
         CHECK(group.open_dataset("section.mu").read<double>() == std::vector<double>{0.05, 0.04});
         const std::vector<double> linear =
-            group.open_dataset("linear_flutter_speed").read<double>();
+            group.open_dataset("linear_flutter_speed_pk").read<double>();
         CHECK(linear[0] == Approx(23.6385).epsilon(1e-5));
     }
     // Resume: the same rounds find every evaluation done.

@@ -223,9 +223,8 @@ TEST_CASE("flutter search: an interrupted round ends the search, not done",
 TEST_CASE("flutter search: samples from case rows, stability and kind", "[unit][flutter_search]") {
     CaseResult row;
     row.status = model::CaseStatus::completed;
-    row.metrics.assign(metric_info().size(), k_nan);
-    row.metrics[metric_position("response_decay_rate")] = -0.25;
-    row.metrics[metric_position("response_frequency_hz")] = 3.6;
+    row.metrics.response_decay_rate = -0.25;
+    row.metrics.response_frequency_hz = 3.6;
     const FlutterSample s = flutter_sample(row, 24.0);
     CHECK(s.speed == 24.0);
     CHECK(s.decay_rate == -0.25);
@@ -248,15 +247,15 @@ TEST_CASE("flutter search: linear reference of a point is p-k in m/s and Hz",
     // (model/flutter.hpp, tested against Hodges & Pierce in test_flutter.cpp).
     model::CaseSpec c;
     c.motion.type = model::MotionType::aeroelastic;
-    const LinearOnset l = linear_onset(c);
-    CHECK(l.flutter_speed == Approx(23.6385).epsilon(1e-5));
-    CHECK(l.flutter_frequency_hz == Approx(3.6191).epsilon(1e-4));
+    const model::LinearReference l = point_linear_reference(c);
+    CHECK(l.flutter_speed_pk == Approx(23.6385).epsilon(1e-5));
+    CHECK(l.flutter_frequency_hz_pk == Approx(3.6191).epsilon(1e-4));
     CHECK(l.divergence_speed == Approx(24.8365).epsilon(1e-5));
     FlutterBoundary b;
     b.status = FlutterStatus::found, b.kind = OnsetKind::flutter, b.speed = 23.0;
-    CHECK(onset_ratio(b, l) == Approx(23.0 / l.flutter_speed));
+    CHECK(onset_ratio(b, l) == Approx(23.0 / l.flutter_speed_pk));
     b.kind = OnsetKind::divergence;
     CHECK(onset_ratio(b, l) == Approx(23.0 / l.divergence_speed));
     c.motion.type = model::MotionType::prescribed;
-    CHECK(std::isnan(linear_onset(c).flutter_speed));
+    CHECK(std::isnan(point_linear_reference(c).flutter_speed_pk));
 }

@@ -45,7 +45,7 @@ FlutterSample evaluate(CaseSpec c, double u) {
     CaseResult row;
     row.status = outcome.status;
     row.message = outcome.message;
-    row.metrics = compute_metrics(c, recorder.histories(), linear_speeds(c));
+    row.metrics = compute_metrics(c, recorder.histories(), point_linear_reference(c));
     return flutter_sample(row, u);
 }
 
@@ -80,20 +80,20 @@ TEST_CASE("nonlinear flutter onset within 3 % of p-k: paper section, other mass 
          {Section{0.1, 0.05, 2.5, 20.0, 27.0}, Section{0.05, 0.03, 3.5, 22.0, 30.0},
           Section{0.2, 0.03, 1.5, 21.0, 29.0}}) {
         const CaseSpec c = section(s.sigma, s.mu, s.f_z_hz);
-        const LinearOnset linear = linear_onset(c);
+        const model::LinearReference linear = point_linear_reference(c);
         const FlutterBoundary b = search(c, s.lo, s.hi);
         INFO("sigma " << s.sigma << ", mu " << s.mu << ", f_z " << s.f_z_hz << " Hz: " << b.message
                       << "; estimate " << b.speed << " m/s at " << b.frequency_hz << " Hz; p-k "
-                      << linear.flutter_speed << " m/s at " << linear.flutter_frequency_hz
+                      << linear.flutter_speed_pk << " m/s at " << linear.flutter_frequency_hz_pk
                       << " Hz");
         REQUIRE(b.status == FlutterStatus::found);
         CHECK(b.kind == OnsetKind::flutter);
-        CHECK(std::abs(b.speed / linear.flutter_speed - 1.0) < 0.03);
+        CHECK(std::abs(b.speed / linear.flutter_speed_pk - 1.0) < 0.03);
         // The bracket itself straddles the linear speed to within 1 % (the nonlinear decay
         // rates match the p method to about 0.01 1/s at small amplitude).
-        CHECK(b.speed_low < 1.01 * linear.flutter_speed);
-        CHECK(b.speed_high > 0.99 * linear.flutter_speed);
-        CHECK(std::abs(b.frequency_hz / linear.flutter_frequency_hz - 1.0) < 0.03);
+        CHECK(b.speed_low < 1.01 * linear.flutter_speed_pk);
+        CHECK(b.speed_high > 0.99 * linear.flutter_speed_pk);
+        CHECK(std::abs(b.frequency_hz / linear.flutter_frequency_hz_pk - 1.0) < 0.03);
     }
 }
 
@@ -104,8 +104,8 @@ TEST_CASE("a section that diverges before it flutters is reported as divergence"
     // Past it the pitch runs away (to a nonlinear equilibrium near 42 deg, cut short by
     // max_alpha_deg); the onset must be within 3 % of V_D and named divergence.
     const CaseSpec c = section(0.1, 0.08, 2.5);
-    const LinearOnset linear = linear_onset(c);
-    REQUIRE(linear.divergence_speed < linear.flutter_speed);
+    const model::LinearReference linear = point_linear_reference(c);
+    REQUIRE(linear.divergence_speed < linear.flutter_speed_pk);
     const FlutterBoundary b = search(c, 16.0, 24.0);
     INFO(b.message << "; estimate " << b.speed << " m/s; linear divergence "
                    << linear.divergence_speed << " m/s");

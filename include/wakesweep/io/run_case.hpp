@@ -5,6 +5,7 @@
 
 #include "wakesweep/io/case_writer.hpp"
 #include "wakesweep/model/case_spec.hpp"
+#include "wakesweep/model/linear_reference.hpp"
 #include "wakesweep/model/observer.hpp"
 
 #include <atomic>
@@ -26,7 +27,12 @@ struct RunCaseOptions {
 model::CaseOutcome run_case_to_file(const model::CaseSpec& spec, const std::string& path,
                                     const RunCaseOptions& options = {});
 
-// The linear reference results stored with every case (`linear.*` root attributes).
+// The linear reference stored with every case: `linear.<name>` root attributes, one per
+// quantity of model::LinearReference (visit_linear_reference order).
+std::vector<std::pair<std::string, AttributeValue>>
+linear_attributes(const model::LinearReference& linear);
+// The same for `spec` (model::linear_reference; none for a prescribed motion). Throws what
+// linear_reference throws.
 std::vector<std::pair<std::string, AttributeValue>> linear_attributes(const model::CaseSpec& spec);
 
 } // namespace wakesweep::io

@@ -23,8 +23,8 @@
 //   unconverged | failed | searching), kind (flutter | divergence | unknown | none), message,
 //   n_evaluations (int64), flutter_speed, flutter_speed_uncertainty, flutter_speed_low,
 //   flutter_speed_high [m/s], flutter_frequency_hz, flutter_frequency_hz_uncertainty [Hz],
-//   divergence_speed, divergence_speed_uncertainty [m/s], linear_flutter_speed [m/s],
-//   linear_flutter_frequency_hz [Hz] (p-k), linear_divergence_speed [m/s], ratio [1].
+//   divergence_speed, divergence_speed_uncertainty [m/s], linear_flutter_speed_pk [m/s],
+//   linear_flutter_frequency_hz_pk [Hz] (p-k), linear_divergence_speed [m/s], ratio [1].
 // flutter_* hold the onset when its kind is flutter or unknown, divergence_* when it is
 // divergence (the other pair NaN); _low/_high are the bracket's ends (the stable and the
 // unstable sample); ratio is the onset over the linear speed of the same kind. DIR/flutter.csv
@@ -43,11 +43,11 @@
 namespace wakesweep::io {
 
 // The boundary of a flutter study: its points (the Study as read), one result and the linear
-// reference (study::linear_onset) per point.
+// reference (study::point_linear_reference) per point.
 struct FlutterIndex {
     const Study* points = nullptr;
     std::vector<study::FlutterBoundary> boundaries;
-    std::vector<study::LinearOnset> linear;
+    std::vector<model::LinearReference> linear;
 };
 
 // rows: one per case of `study` (nullopt = pending); for a flutter study `study` lists the

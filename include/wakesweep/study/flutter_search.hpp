@@ -34,6 +34,7 @@
 // study asks for the same cases again (and finds them done).
 
 #include "wakesweep/model/case_spec.hpp"
+#include "wakesweep/model/linear_reference.hpp"
 #include "wakesweep/model/observer.hpp"
 #include "wakesweep/study/scheduler.hpp"
 
@@ -139,18 +140,14 @@ struct FlutterSearchReport {
     std::size_t rounds = 0;                  // rounds run [-]
 };
 
-// Linear theory of a boundary point (model/flutter.hpp): p-k flutter speed and frequency and the
-// static divergence speed of its section, dimensional; NaN where there is none (or no section).
-struct LinearOnset {
-    double flutter_speed = std::numeric_limits<double>::quiet_NaN();        // [m/s]
-    double flutter_frequency_hz = std::numeric_limits<double>::quiet_NaN(); // [Hz]
-    double divergence_speed = std::numeric_limits<double>::quiet_NaN();     // [m/s]
-};
-LinearOnset linear_onset(const model::CaseSpec& spec);
+// The linear reference of a boundary point's section (model::linear_reference; the flutter
+// table reads its p-k flutter speed and frequency and its divergence speed); all NaN where
+// there is none (a prescribed motion, a section without a typical-section equivalent).
+model::LinearReference point_linear_reference(const model::CaseSpec& spec);
 
 // Nonlinear over linear onset speed of the same kind (flutter: p-k flutter speed, divergence:
 // divergence speed); NaN when either is unknown.
-double onset_ratio(const FlutterBoundary& boundary, const LinearOnset& linear);
+double onset_ratio(const FlutterBoundary& boundary, const model::LinearReference& linear);
 
 // Searches every point; each round asks for the next speeds of every point not done.
 FlutterSearchReport search_flutter(std::size_t points, const FlutterSettings& settings,

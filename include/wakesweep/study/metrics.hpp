@@ -16,14 +16,20 @@
 //             (least_damped_response below): positive decays, zero or negative does not; a
 //             frequency of 0 is an aperiodic term (a static deflection running away when it
 //             grows). NaN when nothing stands above the noise (e.g. a section at rest)
-// Linear theory of the case's section (model/flutter.hpp, linear_results: exact p method with
-// Theodorsen's C; NaN when none, and for prescribed motions, which have no springs):
-//   linear_flutter_speed [m/s], linear_flutter_frequency_hz [Hz], linear_divergence_speed [m/s]
-// (passed in as LinearSpeeds, which the caller has already computed for the case file's
-// linear.* attributes).
+// Linear theory of the case's section, copied from its model::LinearReference (computed once
+// per case, also for the case file's linear.* attributes; NaN when none, and for prescribed
+// motions, which have no springs):
+//   linear_flutter_speed_p [m/s], linear_flutter_frequency_hz_p [Hz] (exact p method with
+//   Theodorsen's C), linear_divergence_speed [m/s]
 // A case that failed before its first sample has NaN for every history metric.
+//
+// Metrics is a struct of named fields; visit_metrics is the one list of them (name, units,
+// long_name, storage order) that the case file's metrics.* attributes, the study index's
+// variables, the MPI messages and a resume's read-back all iterate. Adding a metric: a field,
+// its line in visit_metrics, its computation in compute_metrics (metrics.cpp).
 
 #include "wakesweep/model/case_spec.hpp"
+#include "wakesweep/model/linear_reference.hpp"
 #include "wakesweep/model/observer.hpp"
 
 #include "wakesweep/study/signal_analysis.hpp"
@@ -32,7 +38,6 @@
 #include <optional>
 #include <span>
 #include <string>
-#include <string_view>
 #include <vector>
 
 namespace wakesweep::study {
@@ -43,10 +48,80 @@ struct MetricInfo {
     const char* long_name; // one line for the `long_name` attribute
 };
 
-// Every metric, in storage order.
+// The metrics of one case; NaN = not defined (or not known).
+struct Metrics {
+    static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+    double Hx_final = nan, Hx_steady = nan, Hx_peak = nan;          // [m]
+    double Hz_final = nan, Hz_steady = nan, Hz_peak = nan;          // [m]
+    double alpha_final = nan, alpha_steady = nan, alpha_peak = nan; // [rad]
+    double Hx_frequency_hz = nan, Hx_damping_ratio = nan;           // [Hz], [-]
+    double Hz_frequency_hz = nan, Hz_damping_ratio = nan;           // [Hz], [-]
+    double alpha_frequency_hz = nan, alpha_damping_ratio = nan;     // [Hz], [-]
+    double response_decay_rate = nan;                               // [1/s]
+    double response_frequency_hz = nan;                             // [Hz]
+    double linear_flutter_speed_p = nan;                            // [m/s]
+    double linear_flutter_frequency_hz_p = nan;                     // [Hz]
+    double linear_divergence_speed = nan;                           // [m/s]
+};
+
+// Calls v(MetricInfo, value) for every field of `m` (Metrics or const Metrics), in storage order.
+template <class M, class V>
+void visit_metrics(M& m, V&& v) {
+    v(MetricInfo{"Hx_final", "m", "last stored midchord position along x"}, m.Hx_final);
+    v(MetricInfo{"Hx_steady", "m",
+                 "steady Hx: c0 of a c0 + c1/t least-squares fit over the last third"},
+      m.Hx_steady);
+    v(MetricInfo{"Hx_peak", "m", "largest |Hx| over the record"}, m.Hx_peak);
+    v(MetricInfo{"Hz_final", "m", "last stored midchord position along z (up)"}, m.Hz_final);
+    v(MetricInfo{"Hz_steady", "m",
+                 "steady Hz: c0 of a c0 + c1/t least-squares fit over the last third"},
+      m.Hz_steady);
+    v(MetricInfo{"Hz_peak", "m", "largest |Hz| over the record"}, m.Hz_peak);
+    v(MetricInfo{"alpha_final", "rad", "last stored angle of attack, nose up positive"},
+      m.alpha_final);
+    v(MetricInfo{"alpha_steady", "rad",
+                 "steady alpha: c0 of a c0 + c1/t least-squares fit over the last third"},
+      m.alpha_steady);
+    v(MetricInfo{"alpha_peak", "rad", "largest |alpha| over the record"}, m.alpha_peak);
+    v(MetricInfo{"Hx_frequency_hz", "Hz",
+                 "frequency of the dominant damped-sinusoid mode of Hx (lag free)"},
+      m.Hx_frequency_hz);
+    v(MetricInfo{"Hx_damping_ratio", "1",
+                 "damping ratio of the dominant mode of Hx (negative grows)"},
+      m.Hx_damping_ratio);
+    v(MetricInfo{"Hz_frequency_hz", "Hz",
+                 "frequency of the dominant damped-sinusoid mode of Hz (plunge free)"},
+      m.Hz_frequency_hz);
+    v(MetricInfo{"Hz_damping_ratio", "1",
+                 "damping ratio of the dominant mode of Hz (negative grows)"},
+      m.Hz_damping_ratio);
+    v(MetricInfo{"alpha_frequency_hz", "Hz",
+                 "frequency of the dominant damped-sinusoid mode of alpha (pitch free)"},
+      m.alpha_frequency_hz);
+    v(MetricInfo{"alpha_damping_ratio", "1",
+                 "damping ratio of the dominant mode of alpha (negative grows)"},
+      m.alpha_damping_ratio);
+    v(MetricInfo{"response_decay_rate", "1/s",
+                 "decay rate of the least-damped mode of plunge and pitch over the second half "
+                 "of the record (negative grows)"},
+      m.response_decay_rate);
+    v(MetricInfo{"response_frequency_hz", "Hz",
+                 "frequency of the least-damped mode of plunge and pitch (0: aperiodic, a "
+                 "static drift)"},
+      m.response_frequency_hz);
+    v(MetricInfo{"linear_flutter_speed_p", "m/s",
+                 "flutter speed of the section, exact p method with Theodorsen's C (linear "
+                 "theory)"},
+      m.linear_flutter_speed_p);
+    v(MetricInfo{"linear_flutter_frequency_hz_p", "Hz", "frequency at the linear flutter speed"},
+      m.linear_flutter_frequency_hz_p);
+    v(MetricInfo{"linear_divergence_speed", "m/s",
+                 "static divergence speed of the section (linear theory)"},
+      m.linear_divergence_speed);
+}
+
+// Every metric, in storage order (visit_metrics' MetricInfo).
 std::span<const MetricInfo> metric_info();
-// Position of `name` in metric_info(); metric_info().size() if unknown.
-std::size_t metric_position(std::string_view name);
 
 // The histories the metrics need.
 struct Histories {
@@ -67,16 +142,6 @@ class HistoryRecorder final : public model::Observer {
     Histories m_histories;
 };
 
-// Linear reference speeds of a case (NaN = none or unknown).
-struct LinearSpeeds {
-    double flutter_speed = std::numeric_limits<double>::quiet_NaN();        // [m/s]
-    double flutter_frequency_hz = std::numeric_limits<double>::quiet_NaN(); // [Hz]
-    double divergence_speed = std::numeric_limits<double>::quiet_NaN();     // [m/s]
-};
-
-// model::linear_results of an aeroelastic case; all NaN for a prescribed motion.
-LinearSpeeds linear_speeds(const model::CaseSpec& spec);
-
 // The least-damped mode of the response: damped-sinusoid fits (fit_damped_modes, aperiodic terms
 // included) of plunge and pitch, whichever move (lag only when it alone moves), over the
 // second half of the finite part of the record; in each fit the mode of smallest decay rate
@@ -85,9 +150,10 @@ LinearSpeeds linear_speeds(const model::CaseSpec& spec);
 std::optional<DampedMode> least_damped_response(const model::CaseSpec& spec,
                                                 const Histories& histories);
 
-// The metrics of a case in metric_info() order (NaN where not defined). Never throws for bad
-// data (non-finite samples of a diverged run are cut off before fitting).
-std::vector<double> compute_metrics(const model::CaseSpec& spec, const Histories& histories,
-                                    const LinearSpeeds& linear);
+// The metrics of a case (NaN where not defined); `linear` is the case's reference (all NaN
+// when it has none). Never throws for bad data (non-finite samples of a diverged run are cut
+// off before fitting).
+Metrics compute_metrics(const model::CaseSpec& spec, const Histories& histories,
+                        const model::LinearReference& linear);
 
 } // namespace wakesweep::study

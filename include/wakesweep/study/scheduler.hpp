@@ -10,6 +10,7 @@
 // 1 or 8 kernel threads, or running it on another rank, gives the same bits.
 
 #include "wakesweep/model/observer.hpp"
+#include "wakesweep/study/metrics.hpp"
 
 #include <atomic>
 #include <cstddef>
@@ -31,7 +32,7 @@ struct CaseResult {
     std::string message;                                         // why it ended (may be empty)
     double wall_time = std::numeric_limits<double>::quiet_NaN(); // run time of the case [s]
     std::int64_t steps = 0;                                      // time steps taken [-]
-    std::vector<double> metrics; // metric_info() order (metrics.hpp); empty = not known
+    Metrics metrics;                                             // NaN = not known
 };
 
 // completed, diverged and failed are final (a resume does not re-run them; failed ones with
