@@ -8,6 +8,7 @@
 #include "wakesweep/io/study_case.hpp"
 #include "wakesweep/io/study_config.hpp"
 #include "wakesweep/io/study_index.hpp"
+#include "wakesweep/study/adaptive_study.hpp"
 #include "wakesweep/study/cost.hpp"
 #include "wakesweep/study/flutter_search.hpp"
 #include "wakesweep/study/mpi_farm.hpp"
@@ -30,7 +31,6 @@
 #include <memory>
 #include <mutex>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -153,139 +153,304 @@ class OtherBuilds {
     std::map<std::string, std::size_t> m_builds;
 };
 
-// One sample per request, as text that every rank parses alike (hex floats are exact).
-std::string encode_samples(const std::vector<study::FlutterSample>& samples) {
-    std::string out;
-    for (const study::FlutterSample& x : samples)
-        out +=
-            fmt::format("{} {:a} {:a}\n", static_cast<int>(x.status), x.decay_rate, x.frequency_hz);
-    return out;
-}
-void decode_samples(const std::string& text, std::vector<study::FlutterSample>& samples) {
-    std::istringstream in(text);
-    for (study::FlutterSample& x : samples) {
-        int status = 0;
-        std::string decay, frequency;
-        in >> status >> decay >> frequency;
-        x.status = static_cast<model::CaseStatus>(status);
-        x.decay_rate = std::strtod(decay.c_str(), nullptr);
-        x.frequency_hz = std::strtod(frequency.c_str(), nullptr);
-    }
-}
+// Everything a run needs once the study is read and DIR is prepared.
+struct RunContext {
+    const RunArgs& args;
+    const io::Study& study;
+    study::Shard shard;
+    study::MpiFarm* farm = nullptr;
+    bool root = true;
+    bool distributed = false;
+    int jobs = 1;
+    fs::path dir;
+    study::StudyRunOptions options;
+    OtherBuilds other_builds;
+};
 
-// The flutter search (study/flutter_search.hpp): rounds of evaluation cases run by `run_cases`,
-// then the index with the boundary. Collective under MPI: the root's samples are broadcast so
-// that every rank asks for the same next round.
-template <class RunCases>
-int run_flutter(const io::Study& s, const fs::path& dir, const RunCases& run_cases,
-                study::MpiFarm* farm) {
-    const bool root = farm == nullptr || farm->root();
-    const bool distributed = farm != nullptr && farm->size() > 1;
-    std::vector<io::StudyCase> evaluations;
-    std::vector<std::optional<study::CaseResult>> rows;
-    std::size_t failed = 0;
-    const study::FlutterRound round = [&](std::span<const study::FlutterRequest> requests)
-        -> std::optional<std::vector<study::FlutterSample>> {
-        std::vector<io::StudyCase> list;
-        for (const study::FlutterRequest& r : requests)
-            list.push_back(
-                io::flutter_evaluation(s, r.point, r.speed, evaluations.size() + list.size()));
-        if (root)
-            fmt::print("wakesweep run: flutter round: {} evaluation{} at u_inf = {} m/s\n",
-                       list.size(), list.size() == 1 ? "" : "s",
-                       fmt::join(
-                           [&] {
-                               std::vector<std::string> u;
-                               for (const study::FlutterRequest& r : requests)
-                                   u.push_back(fmt::format("{:.4g}", r.speed));
-                               return u;
-                           }(),
-                           ", "));
-        std::fflush(stdout);
-        const study::StudyRunReport report = run_cases(list);
-        std::vector<study::FlutterSample> samples(requests.size());
-        for (std::size_t i = 0; i < requests.size(); ++i) {
-            samples[i].speed = requests[i].speed;
-            if (root && report.rows[i])
-                samples[i] = study::flutter_sample(*report.rows[i], requests[i].speed);
-            else if (root)
-                samples[i].status = model::CaseStatus::interrupted;
-        }
-        if (distributed)
-            decode_samples(farm->broadcast(root ? encode_samples(samples) : ""), samples);
-        evaluations.insert(evaluations.end(), list.begin(), list.end());
-        if (root)
-            rows.insert(rows.end(), report.rows.begin(), report.rows.end());
-        else
-            rows.resize(evaluations.size());
-        failed += report.failed;
-        if (report.interrupted) return std::nullopt;
-        return samples;
+// How a run looks up and runs the cases of `list` (index = position in the list) in
+// DIR/cases: trusted stored files are kept (unless written by another build, or corrupt under
+// --verify), the others run and are stored.
+study::CaseStore case_store(RunContext& ctx, const std::vector<io::StudyCase>& list) {
+    const auto case_path = [&ctx, &list](std::size_t i) {
+        return (ctx.dir / "cases" / (list[i].id + ".h5")).string();
     };
-    const study::FlutterSearchReport search =
-        study::search_flutter(s.cases.size(), *s.flutter, round);
+    study::CaseStore store;
+    store.stored = [&ctx, &list, case_path](std::size_t i) -> std::optional<study::CaseResult> {
+        std::optional<study::CaseResult> row = io::read_study_case(case_path(i), i, list[i].id);
+        if (row && !ctx.args.accept_version) {
+            // Written by another build: its numerics may differ, so run it again.
+            const std::string built = io::stored_build_id(case_path(i));
+            if (built != io::build_id()) {
+                ctx.other_builds.note(built);
+                return std::nullopt;
+            }
+        }
+        if (row && ctx.args.verify && !ctx.args.force) {
+            // --verify: every dataset read back (checksums); a corrupt file runs again
+            const std::string error = io::hdf5::read_everything(case_path(i));
+            if (!error.empty()) {
+                fmt::print(stderr, "wakesweep run: --verify: case {} runs again: {}\n", list[i].id,
+                           error);
+                return std::nullopt;
+            }
+        }
+        return row;
+    };
+    store.run = [&ctx, &list, case_path](std::size_t i, int kernel_threads,
+                                         const std::atomic<bool>& stop) {
+        model::CaseSpec spec = list[i].spec;
+        if (spec.solver.threads == 0) spec.solver.threads = kernel_threads;
+        return io::run_study_case(spec, case_path(i), {ctx.study.name, list[i].index, list[i].id},
+                                  &stop, !ctx.args.no_fsync);
+    };
+    return store;
+}
 
-    if (root) {
+study::StudyRunReport run_cases(RunContext& ctx, const std::vector<io::StudyCase>& list) {
+    std::vector<double> cost;
+    cost.reserve(list.size());
+    for (const io::StudyCase& c : list) cost.push_back(study::expected_cost(c.spec));
+    return study::run_study(cost, case_store(ctx, list), ctx.options, ctx.farm);
+}
+
+// The driver's round runner (study/adaptive_study.hpp): each case becomes an ordinary case of
+// the study (io::evaluation_case: its id, the values of `keys`), appended to `evaluations`.
+study::RoundRunner round_runner(RunContext& ctx, std::vector<io::StudyCase>& evaluations,
+                                const std::vector<std::string>& keys) {
+    return
+        [&ctx, &evaluations, keys](std::span<const study::AdaptiveCase> cases, std::size_t first) {
+            std::vector<io::StudyCase> list;
+            std::vector<std::string> values; // of the last key, the one the search varies
+            for (const study::AdaptiveCase& c : cases) {
+                if (c.restart_from)
+                    throw std::runtime_error("a case that continues from another one's checkpoint "
+                                             "needs checkpoints in the case files (issue 12)");
+                list.push_back(io::evaluation_case(c.spec, first + list.size(), keys));
+                values.push_back(fmt::format("{:.4g}", c.spec.flow.u_inf));
+            }
+            if (ctx.root)
+                fmt::print("wakesweep run: flutter round: {} evaluation{} at u_inf = {} m/s\n",
+                           list.size(), list.size() == 1 ? "" : "s", fmt::join(values, ", "));
+            std::fflush(stdout);
+            const study::StudyRunReport report = run_cases(ctx, list);
+            evaluations.insert(evaluations.end(), list.begin(), list.end());
+            return study::RoundRun{report.rows, report.interrupted, report.failed};
+        };
+}
+
+// The root's lines about a flutter search's points and totals.
+void print_flutter(const RunContext& ctx, const std::vector<study::FlutterBoundary>& boundaries,
+                   const std::vector<model::LinearReference>& linear,
+                   const study::AdaptiveReport& run) {
+    const io::Study& s = ctx.study;
+    std::size_t found = 0;
+    for (std::size_t p = 0; p < s.cases.size(); ++p) {
+        const study::FlutterBoundary& b = boundaries[p];
+        found += b.status == study::FlutterStatus::found ? 1 : 0;
+        std::string where;
+        for (std::size_t k = 0; k < s.swept_keys.size(); ++k)
+            where += fmt::format("{}{} = {}", where.empty() ? "" : ", ", s.swept_keys[k],
+                                 s.cases[p].swept[k]);
+        fmt::print("wakesweep run: point {}{}: {}", p, where.empty() ? "" : " (" + where + ")",
+                   to_string(b.status));
+        if (std::isfinite(b.speed))
+            fmt::print(", {} at {:.4f} +- {:.4f} m/s{} (linear: flutter {:.4f} m/s, "
+                       "divergence {:.4f} m/s; ratio {:.4f})",
+                       to_string(b.kind), b.speed, b.uncertainty,
+                       std::isfinite(b.frequency_hz) && b.frequency_hz > 0.0
+                           ? fmt::format(", {:.4f} Hz", b.frequency_hz)
+                           : std::string(),
+                       linear[p].flutter_speed_pk, linear[p].divergence_speed,
+                       study::onset_ratio(b, linear[p]));
+        else
+            fmt::print(": {}", b.message);
+        fmt::print("\n");
+    }
+    fmt::print("wakesweep run: {} of {} boundary points found with {} evaluations in {} "
+               "round{}; index {} (group flutter), {} and {}\n",
+               found, s.cases.size(), run.evaluations.size(), run.rounds,
+               run.rounds == 1 ? "" : "s", (ctx.dir / "study.h5").string(),
+               (ctx.dir / "summary.csv").string(), (ctx.dir / "flutter.csv").string());
+    if (run.interrupted)
+        fmt::print("wakesweep run: stopped before the search ended; run the same command "
+                   "again to resume\n");
+    std::fflush(stdout);
+}
+
+// The flutter search (study::FlutterStudy on the adaptive-study driver), then the index with
+// the boundary. Collective under MPI.
+int run_flutter(RunContext& ctx) {
+    const io::Study& s = ctx.study;
+    std::vector<model::CaseSpec> points;
+    for (const io::StudyCase& c : s.cases) points.push_back(c.spec);
+    study::FlutterStudy client(std::move(points), *s.flutter);
+    std::vector<io::StudyCase> evaluations;
+    study::AdaptiveOptions adaptive;
+    adaptive.farm = ctx.farm;
+    adaptive.max_rounds = client.max_rounds();
+    const study::AdaptiveReport run = study::run_adaptive(
+        client, round_runner(ctx, evaluations, io::flutter_evaluation_keys(s)), adaptive);
+    const std::vector<study::FlutterBoundary> boundaries = client.boundaries();
+    if (ctx.root) {
         io::Study index = s;
         index.swept_keys = io::flutter_evaluation_keys(s);
         index.cases = evaluations;
-        io::FlutterIndex boundary{&s, search.boundaries, {}};
+        io::FlutterIndex boundary{&s, boundaries, {}};
         for (const io::StudyCase& point : s.cases)
             boundary.linear.push_back(study::point_linear_reference(point.spec));
-        io::write_study_index(dir.string(), index, rows, &boundary);
-        std::size_t found = 0;
-        for (std::size_t p = 0; p < s.cases.size(); ++p) {
-            const study::FlutterBoundary& b = search.boundaries[p];
-            found += b.status == study::FlutterStatus::found ? 1 : 0;
-            const model::LinearReference& linear = boundary.linear[p];
-            std::string where;
-            for (std::size_t k = 0; k < s.swept_keys.size(); ++k)
-                where += fmt::format("{}{} = {}", where.empty() ? "" : ", ", s.swept_keys[k],
-                                     s.cases[p].swept[k]);
-            fmt::print("wakesweep run: point {}{}: {}", p, where.empty() ? "" : " (" + where + ")",
-                       to_string(b.status));
-            if (std::isfinite(b.speed))
-                fmt::print(", {} at {:.4f} +- {:.4f} m/s{} (linear: flutter {:.4f} m/s, "
-                           "divergence {:.4f} m/s; ratio {:.4f})",
-                           to_string(b.kind), b.speed, b.uncertainty,
-                           std::isfinite(b.frequency_hz) && b.frequency_hz > 0.0
-                               ? fmt::format(", {:.4f} Hz", b.frequency_hz)
-                               : std::string(),
-                           linear.flutter_speed_pk, linear.divergence_speed,
-                           study::onset_ratio(b, linear));
-            else
-                fmt::print(": {}", b.message);
-            fmt::print("\n");
-        }
-        fmt::print("wakesweep run: {} of {} boundary points found with {} evaluations in {} "
-                   "round{}; index {} (group flutter), {} and {}\n",
-                   found, s.cases.size(), evaluations.size(), search.rounds,
-                   search.rounds == 1 ? "" : "s", (dir / "study.h5").string(),
-                   (dir / "summary.csv").string(), (dir / "flutter.csv").string());
-        if (search.interrupted)
-            fmt::print("wakesweep run: stopped before the search ended; run the same command "
-                       "again to resume\n");
-        std::fflush(stdout);
+        io::write_study_index(ctx.dir.string(), index, run.rows, &boundary);
+        print_flutter(ctx, boundaries, boundary.linear, run);
     }
-    if (distributed) farm->broadcast(std::string());
-    if (search.interrupted) return cli::k_exit_interrupted;
+    if (ctx.distributed) ctx.farm->broadcast(std::string());
+    if (run.interrupted) return cli::k_exit_interrupted;
     bool point_failed = false;
-    for (const study::FlutterBoundary& b : search.boundaries)
+    for (const study::FlutterBoundary& b : boundaries)
         point_failed = point_failed || b.status == study::FlutterStatus::failed;
-    if (failed > 0 || point_failed) return cli::k_exit_failed;
+    if (run.failed > 0 || point_failed) return cli::k_exit_failed;
     return cli::k_exit_ok;
 }
 
-int run_command(const RunArgs& args) {
-    std::unique_ptr<study::MpiFarm> farm;
-    if (study::mpi_launched()) {
-        if (study::mpi_compiled())
-            farm = std::make_unique<study::MpiFarm>();
-        else if (study::mpi_launched_size() > 1)
-            throw std::runtime_error("started by an MPI launcher with several ranks, but this "
-                                     "wakesweep was built without MPI: every rank would run the "
-                                     "whole study");
+// The root's lines at the end of an ordinary study.
+void print_study(const RunContext& ctx, const study::StudyRunReport& report, double wall,
+                 bool index_failed) {
+    std::size_t status_count[5] = {0, 0, 0, 0, 0}; // the four statuses and pending
+    for (const auto& row : report.rows)
+        ++status_count[row ? static_cast<std::size_t>(row->status) : 4];
+    const study::StudyProgress& c = report.counts;
+    fmt::print("wakesweep run: {} cases in the study: {} completed, {} diverged, {} "
+               "failed, {} interrupted, {} pending; this run: {} ran, {} skipped "
+               "(already done), {:.2f} s\n",
+               ctx.study.cases.size(), status_count[0], status_count[1], status_count[2],
+               status_count[3], status_count[4], c.done + c.interrupted, c.skipped, wall);
+    if (!index_failed)
+        fmt::print("wakesweep run: index {} and {}\n", (ctx.dir / "study.h5").string(),
+                   (ctx.dir / "summary.csv").string());
+    if (report.interrupted) {
+        fmt::print("wakesweep run: stopped with {} case{} of this {} not done; run the "
+                   "same command again to resume\n",
+                   report.unfinished, report.unfinished == 1 ? "" : "s",
+                   ctx.shard.count > 1 ? "shard" : "study");
+    } else if (report.failed > 0) {
+        std::size_t unwritten = 0; // no file: any later run runs them again
+        for (const auto& row : report.rows)
+            if (row && row->status == model::CaseStatus::failed &&
+                row->message.starts_with("cannot write the case file"))
+                ++unwritten;
+        fmt::print("wakesweep run: {} case{} failed (see the message column; "
+                   "--retry-failed runs them again){}\n",
+                   report.failed, report.failed == 1 ? "" : "s",
+                   unwritten == 0 ? std::string()
+                                  : fmt::format("; {} could not be written (a full disk?) and "
+                                                "run again on any later run",
+                                                unwritten));
     }
+    std::fflush(stdout);
+}
+
+// An ordinary study: every case once (resume, shards), then the index.
+int run_plain(RunContext& ctx) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const study::StudyRunReport report = run_cases(ctx, ctx.study.cases);
+    if (ctx.root) ctx.other_builds.report();
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    bool index_failed = false;
+    if (ctx.root) {
+        try {
+            io::write_study_index(ctx.dir.string(), ctx.study, report.rows);
+        } catch (const std::exception& e) {
+            // A full disk: the cases are told below all the same; a later run rewrites it.
+            fmt::print(stderr, "wakesweep run: cannot write the index: {}\n", e.what());
+            index_failed = true;
+        }
+        print_study(ctx, report, wall, index_failed);
+    }
+    // Nobody leaves before the index is written: mpirun ends the whole job as soon as one
+    // rank exits with a non-zero code (3 after a stop).
+    if (ctx.distributed) index_failed = !ctx.farm->broadcast(index_failed ? "1" : "").empty();
+    if (report.interrupted) return cli::k_exit_interrupted;
+    if (report.failed > 0 || index_failed) return cli::k_exit_failed;
+    return cli::k_exit_ok;
+}
+
+// The first line of a run (root).
+void print_start(const RunContext& ctx) {
+    const io::Study& s = ctx.study;
+    const int ranks = ctx.distributed ? ctx.farm->size() : 1;
+    if (s.flutter)
+        fmt::print("wakesweep run: flutter study {} ({} boundary point{}, flow.u_inf in "
+                   "[{}, {}] m/s, tolerance {}) into {} with {} rank{} x {} thread{}\n",
+                   s.name, s.cases.size(), s.cases.size() == 1 ? "" : "s", s.flutter->speed_min,
+                   s.flutter->speed_max, s.flutter->tolerance, ctx.dir.string(), ranks,
+                   ctx.distributed ? "s" : "", ctx.jobs, ctx.jobs == 1 ? "" : "s");
+    else
+        fmt::print("wakesweep run: study {} ({} cases{}) into {} with {} rank{} x {} "
+                   "thread{}\n",
+                   s.name, s.cases.size(),
+                   ctx.shard.count > 1
+                       ? fmt::format(", shard {}/{}", ctx.shard.index, ctx.shard.count)
+                       : std::string(),
+                   ctx.dir.string(), ranks, ctx.distributed ? "s" : "", ctx.jobs,
+                   ctx.jobs == 1 ? "" : "s");
+    std::fflush(stdout);
+}
+
+// The MPI farm when started by an MPI launcher (none otherwise); throws when several ranks
+// were launched for a build without MPI.
+std::unique_ptr<study::MpiFarm> start_farm() {
+    if (!study::mpi_launched()) return nullptr;
+    if (study::mpi_compiled()) return std::make_unique<study::MpiFarm>();
+    if (study::mpi_launched_size() > 1)
+        throw std::runtime_error("started by an MPI launcher with several ranks, but this "
+                                 "wakesweep was built without MPI: every rank would run the "
+                                 "whole study");
+    return nullptr;
+}
+
+// Reads the study and the shard (every rank alike); "" or the exit code's message printed.
+std::optional<int> load_inputs(const RunArgs& args, bool root, io::Study& s, study::Shard& shard) {
+    try {
+        io::StudyLoadOptions load;
+        load.ignore_limits = args.ignore_limits;
+        s = io::load_study(args.input, load);
+    } catch (const io::InputError& e) {
+        if (root) fmt::print(stderr, "{}\n", e.what());
+        return cli::k_exit_bad_input; // every rank reads the same file and fails alike
+    }
+    try {
+        if (!args.shard.empty()) shard = study::parse_shard(args.shard);
+    } catch (const std::invalid_argument& e) {
+        if (root) fmt::print(stderr, "wakesweep run: --shard: {}\n", e.what());
+        return cli::k_exit_bad_input;
+    }
+    if (s.flutter && shard.count > 1) {
+        if (root)
+            fmt::print(stderr, "wakesweep run: --shard: a flutter study cannot be sharded (each "
+                               "round needs the one before); run it on MPI ranks instead\n");
+        return cli::k_exit_bad_input;
+    }
+    return std::nullopt;
+}
+
+// The run's thread plan and scheduler options.
+void set_options(RunContext& ctx) {
+    // Default: the CPUs this process may use (affinity mask, cgroup quota), shared out
+    // between the ranks on this node unless a binding already gave each its own.
+    const int ranks_here = ctx.farm != nullptr ? std::max(ctx.farm->local_size(), 1) : 1;
+    ctx.jobs = ctx.args.jobs > 0 ? ctx.args.jobs : study::default_threads(ranks_here);
+    ctx.options.jobs = ctx.jobs;
+    ctx.options.policy.force = ctx.args.force;
+    ctx.options.policy.retry_failed = ctx.args.retry_failed;
+    ctx.options.shard = ctx.shard;
+    ctx.options.stop = cli::install_stop_handlers();
+    const bool tty = ::isatty(STDERR_FILENO) == 1;
+    ctx.options.progress_interval =
+        ctx.args.progress_every > 0.0 ? ctx.args.progress_every : (tty ? 0.5 : 5.0);
+    if (ctx.root) ctx.options.progress = ProgressPrinter(tty);
+}
+
+int run_command(const RunArgs& args) {
+    const std::unique_ptr<study::MpiFarm> farm = start_farm();
     const bool root = farm == nullptr || farm->root();
     const bool distributed = farm != nullptr && farm->size() > 1;
     // N copies started by a scheduler that MPI does not connect would each run the whole study
@@ -299,26 +464,10 @@ int run_command(const RunArgs& args) {
     }
     try {
         io::Study s;
-        try {
-            io::StudyLoadOptions load;
-            load.ignore_limits = args.ignore_limits;
-            s = io::load_study(args.input, load);
-        } catch (const io::InputError& e) {
-            if (root) fmt::print(stderr, "{}\n", e.what());
-            return cli::k_exit_bad_input; // every rank reads the same file and fails alike
-        }
         study::Shard shard;
-        try {
-            if (!args.shard.empty()) shard = study::parse_shard(args.shard);
-        } catch (const std::invalid_argument& e) {
-            if (root) fmt::print(stderr, "wakesweep run: --shard: {}\n", e.what());
-            return cli::k_exit_bad_input;
-        }
-
+        if (const std::optional<int> code = load_inputs(args, root, s, shard)) return *code;
         // The root locks and prepares DIR; the others wait for it (the broadcast is the
         // barrier) and share its lock, held until the root returns.
-        const fs::path dir(args.output);
-        const fs::path cases_dir = dir / "cases";
         io::OutputLock lock;
         std::string setup_error;
         if (root) setup_error = prepare_output(args, s, shard, lock);
@@ -328,149 +477,11 @@ int run_command(const RunArgs& args) {
             if (root) fmt::print(stderr, "wakesweep run: {}\n", setup_error.substr(space + 1));
             return std::atoi(setup_error.c_str());
         }
-
-        // Default: the CPUs this process may use (affinity mask, cgroup quota), shared out
-        // between the ranks on this node unless a binding already gave each its own.
-        const int ranks_here = farm != nullptr ? std::max(farm->local_size(), 1) : 1;
-        const int jobs = args.jobs > 0 ? args.jobs : study::default_threads(ranks_here);
-
-        study::StudyRunOptions options;
-        options.jobs = jobs;
-        options.policy.force = args.force;
-        options.policy.retry_failed = args.retry_failed;
-        options.shard = shard;
-        options.stop = cli::install_stop_handlers();
-        const bool tty = ::isatty(STDERR_FILENO) == 1;
-        options.progress_interval =
-            args.progress_every > 0.0 ? args.progress_every : (tty ? 0.5 : 5.0);
-        if (root) options.progress = ProgressPrinter(tty);
-
-        const bool durable = !args.no_fsync;
-        OtherBuilds other_builds;
-        // Runs a list of cases of this study (their index = position in the list) in DIR/cases.
-        const auto run_cases = [&](const std::vector<io::StudyCase>& list) {
-            std::vector<double> cost;
-            cost.reserve(list.size());
-            for (const io::StudyCase& c : list) cost.push_back(study::expected_cost(c.spec));
-            const auto case_path = [&](std::size_t i) {
-                return (cases_dir / (list[i].id + ".h5")).string();
-            };
-            study::CaseStore store;
-            store.stored = [&](std::size_t i) -> std::optional<study::CaseResult> {
-                std::optional<study::CaseResult> row =
-                    io::read_study_case(case_path(i), i, list[i].id);
-                if (row && !args.accept_version) {
-                    // Written by another build: its numerics may differ, so run it again.
-                    const std::string built = io::stored_build_id(case_path(i));
-                    if (built != io::build_id()) {
-                        other_builds.note(built);
-                        return std::nullopt;
-                    }
-                }
-                if (row && args.verify && !args.force) {
-                    // --verify: every dataset read back (checksums); a corrupt file runs again
-                    const std::string error = io::hdf5::read_everything(case_path(i));
-                    if (!error.empty()) {
-                        fmt::print(stderr, "wakesweep run: --verify: case {} runs again: {}\n",
-                                   list[i].id, error);
-                        return std::nullopt;
-                    }
-                }
-                return row;
-            };
-            store.run = [&](std::size_t i, int kernel_threads, const std::atomic<bool>& stop) {
-                model::CaseSpec spec = list[i].spec;
-                if (spec.solver.threads == 0) spec.solver.threads = kernel_threads;
-                return io::run_study_case(spec, case_path(i), {s.name, list[i].index, list[i].id},
-                                          &stop, durable);
-            };
-            return study::run_study(cost, store, options, farm.get());
-        };
-
-        if (s.flutter) {
-            if (shard.count > 1) {
-                if (root)
-                    fmt::print(stderr, "wakesweep run: --shard: a flutter study cannot be "
-                                       "sharded (each round needs the one before); run it on "
-                                       "MPI ranks instead\n");
-                return cli::k_exit_bad_input;
-            }
-            if (root)
-                fmt::print("wakesweep run: flutter study {} ({} boundary point{}, flow.u_inf in "
-                           "[{}, {}] m/s, tolerance {}) into {} with {} rank{} x {} thread{}\n",
-                           s.name, s.cases.size(), s.cases.size() == 1 ? "" : "s",
-                           s.flutter->speed_min, s.flutter->speed_max, s.flutter->tolerance,
-                           dir.string(), distributed ? farm->size() : 1, distributed ? "s" : "",
-                           jobs, jobs == 1 ? "" : "s");
-            std::fflush(stdout);
-            return run_flutter(s, dir, run_cases, farm.get());
-        }
-
-        if (root)
-            fmt::print("wakesweep run: study {} ({} cases{}) into {} with {} rank{} x {} "
-                       "thread{}\n",
-                       s.name, s.cases.size(),
-                       shard.count > 1 ? fmt::format(", shard {}/{}", shard.index, shard.count)
-                                       : std::string(),
-                       dir.string(), distributed ? farm->size() : 1, distributed ? "s" : "", jobs,
-                       jobs == 1 ? "" : "s");
-        std::fflush(stdout);
-        const auto t0 = std::chrono::steady_clock::now();
-        const study::StudyRunReport report = run_cases(s.cases);
-        if (root) other_builds.report();
-        const double wall =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-
-        bool index_failed = false;
-        if (root) {
-            try {
-                io::write_study_index(dir.string(), s, report.rows);
-            } catch (const std::exception& e) {
-                // A full disk: the cases are told below all the same; a later run rewrites it.
-                fmt::print(stderr, "wakesweep run: cannot write the index: {}\n", e.what());
-                index_failed = true;
-            }
-            std::size_t status_count[5] = {0, 0, 0, 0, 0}; // the four statuses and pending
-            for (const auto& row : report.rows)
-                ++status_count[row ? static_cast<std::size_t>(row->status) : 4];
-            const study::StudyProgress& c = report.counts;
-            fmt::print("wakesweep run: {} cases in the study: {} completed, {} diverged, {} "
-                       "failed, {} interrupted, {} pending; this run: {} ran, {} skipped "
-                       "(already done), {:.2f} s\n",
-                       s.cases.size(), status_count[0], status_count[1], status_count[2],
-                       status_count[3], status_count[4], c.done + c.interrupted, c.skipped, wall);
-            if (!index_failed)
-                fmt::print("wakesweep run: index {} and {}\n", (dir / "study.h5").string(),
-                           (dir / "summary.csv").string());
-            if (report.interrupted)
-                fmt::print("wakesweep run: stopped with {} case{} of this {} not done; run the "
-                           "same command again to resume\n",
-                           report.unfinished, report.unfinished == 1 ? "" : "s",
-                           shard.count > 1 ? "shard" : "study");
-            else if (report.failed > 0) {
-                std::size_t unwritten = 0; // no file: any later run runs them again
-                for (const auto& row : report.rows)
-                    if (row && row->status == model::CaseStatus::failed &&
-                        row->message.starts_with("cannot write the case file"))
-                        ++unwritten;
-                fmt::print("wakesweep run: {} case{} failed (see the message column; "
-                           "--retry-failed runs them again){}\n",
-                           report.failed, report.failed == 1 ? "" : "s",
-                           unwritten == 0
-                               ? std::string()
-                               : fmt::format("; {} could not be written (a full disk?) and run "
-                                             "again on any later run",
-                                             unwritten));
-            }
-            std::fflush(stdout);
-        }
-        // Nobody leaves before the index is written: mpirun ends the whole job as soon as one
-        // rank exits with a non-zero code (3 after a stop).
-        if (distributed) index_failed = !farm->broadcast(index_failed ? "1" : "").empty();
-        if (report.interrupted) return cli::k_exit_interrupted;
-        if (report.failed > 0) return cli::k_exit_failed;
-        if (index_failed) return cli::k_exit_failed;
-        return cli::k_exit_ok;
+        RunContext ctx{args, s, shard, farm.get(), root, distributed, 1, fs::path(args.output),
+                       {},   {}};
+        set_options(ctx);
+        if (root) print_start(ctx);
+        return s.flutter ? run_flutter(ctx) : run_plain(ctx);
     } catch (const std::exception& e) {
         if (distributed) {
             fmt::print(stderr, "wakesweep run (rank {}): error: {}\n", farm->rank(), e.what());

@@ -1030,17 +1030,23 @@ Study parse_study_text(const std::string& text, const std::string& filename,
     return study;
 }
 
+StudyCase evaluation_case(const model::CaseSpec& spec, std::size_t index,
+                          const std::vector<std::string>& keys) {
+    StudyCase c;
+    c.index = index;
+    c.spec = spec;
+    c.id = study::case_hash(canonical_parameters(c.spec));
+    c.swept = swept_values(c.spec, keys);
+    return c;
+}
+
 StudyCase flutter_evaluation(const Study& study, std::size_t point, double speed,
                              std::size_t index) {
     if (point >= study.cases.size())
         throw std::out_of_range("flutter_evaluation: no such boundary point");
-    StudyCase c;
-    c.index = index;
-    c.spec = study.cases[point].spec;
-    c.spec.flow.u_inf = speed;
-    c.id = study::case_hash(canonical_parameters(c.spec));
-    c.swept = swept_values(c.spec, flutter_evaluation_keys(study));
-    return c;
+    model::CaseSpec spec = study.cases[point].spec;
+    spec.flow.u_inf = speed;
+    return evaluation_case(spec, index, flutter_evaluation_keys(study));
 }
 
 std::vector<std::string> flutter_evaluation_keys(const Study& study) {

@@ -240,29 +240,67 @@ double onset_ratio(const FlutterBoundary& b, const model::LinearReference& linea
     return k_nan;
 }
 
+FlutterStudy::FlutterStudy(std::vector<model::CaseSpec> points, const FlutterSettings& settings)
+    : m_points(std::move(points)), m_settings(settings),
+      m_searches(m_points.size(), FlutterPointSearch(settings)) {}
+
+std::vector<AdaptiveCase> FlutterStudy::next_round() {
+    m_asked.clear();
+    std::vector<AdaptiveCase> cases;
+    for (std::size_t p = 0; p < m_points.size(); ++p)
+        for (const double u : m_searches[p].next_speeds()) {
+            m_asked.push_back({p, u});
+            AdaptiveCase c{m_points[p], p, std::nullopt};
+            c.spec.flow.u_inf = u;
+            cases.push_back(std::move(c));
+        }
+    return cases;
+}
+
+void FlutterStudy::add_results(std::span<const CaseResult> rows) {
+    std::vector<std::vector<FlutterSample>> by_point(m_points.size());
+    for (std::size_t i = 0; i < rows.size() && i < m_asked.size(); ++i)
+        by_point[m_asked[i].point].push_back(flutter_sample(rows[i], m_asked[i].speed));
+    for (std::size_t p = 0; p < m_points.size(); ++p)
+        if (!by_point[p].empty()) m_searches[p].add(by_point[p]);
+}
+
+std::vector<FlutterBoundary> FlutterStudy::boundaries() const {
+    std::vector<FlutterBoundary> out;
+    for (const FlutterPointSearch& s : m_searches) out.push_back(s.result());
+    return out;
+}
+
 FlutterSearchReport search_flutter(std::size_t points, const FlutterSettings& settings,
                                    const FlutterRound& round) {
-    std::vector<FlutterPointSearch> searches(points, FlutterPointSearch(settings));
-    FlutterSearchReport report;
-    // Every round adds at least one sample to each point not done, so this bounds the rounds.
-    for (std::size_t guard = 0; guard <= settings.max_evaluations; ++guard) {
+    FlutterStudy study(std::vector<model::CaseSpec>(points), settings);
+    // The round's samples as the rows a case runner would give (flutter_sample reads them back).
+    const RoundRunner runner = [&](std::span<const AdaptiveCase> cases, std::size_t) {
         std::vector<FlutterRequest> requests;
-        for (std::size_t p = 0; p < points; ++p)
-            for (const double u : searches[p].next_speeds()) requests.push_back({p, u});
-        if (requests.empty()) break;
+        for (const AdaptiveCase& c : cases) requests.push_back({c.group, c.spec.flow.u_inf});
+        RoundRun run;
         const std::optional<std::vector<FlutterSample>> samples = round(requests);
-        ++report.rounds;
         if (!samples || samples->size() != requests.size()) {
-            report.interrupted = true;
-            break;
+            run.interrupted = true;
+            return run;
         }
-        std::vector<std::vector<FlutterSample>> by_point(points);
-        for (std::size_t i = 0; i < requests.size(); ++i)
-            by_point[requests[i].point].push_back((*samples)[i]);
-        for (std::size_t p = 0; p < points; ++p)
-            if (!by_point[p].empty()) searches[p].add(by_point[p]);
-    }
-    for (const FlutterPointSearch& s : searches) report.boundaries.push_back(s.result());
+        for (const FlutterSample& s : *samples) {
+            CaseResult row;
+            row.status = s.status;
+            row.message = s.message;
+            row.metrics.response_decay_rate = s.decay_rate;
+            row.metrics.response_frequency_hz = s.frequency_hz;
+            run.rows.emplace_back(std::move(row));
+        }
+        return run;
+    };
+    AdaptiveOptions options;
+    options.max_rounds = study.max_rounds();
+    const AdaptiveReport adaptive = run_adaptive(study, runner, options);
+    FlutterSearchReport report;
+    report.boundaries = study.boundaries();
+    report.interrupted = adaptive.interrupted;
+    report.rounds = adaptive.rounds;
     return report;
 }
 

@@ -81,6 +81,11 @@ struct Study {
     std::string resolved_yaml;
 };
 
+// Evaluation `index` of an adaptive study (study/adaptive_study.hpp): the case `spec`, its id
+// the hash of its parameters and `swept` the canonical values of `keys` (the study's swept
+// keys and the keys the study kind varies, e.g. flutter_evaluation_keys).
+StudyCase evaluation_case(const model::CaseSpec& spec, std::size_t index,
+                          const std::vector<std::string>& keys);
 // Evaluation `index` of a flutter study: boundary point `point` at flow.u_inf = speed [m/s],
 // its id the hash of those parameters and `swept` the values of flutter_evaluation_keys.
 StudyCase flutter_evaluation(const Study& study, std::size_t point, double speed,

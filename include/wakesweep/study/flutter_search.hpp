@@ -36,6 +36,7 @@
 #include "wakesweep/model/case_spec.hpp"
 #include "wakesweep/model/linear_reference.hpp"
 #include "wakesweep/model/observer.hpp"
+#include "wakesweep/study/adaptive_study.hpp"
 #include "wakesweep/study/scheduler.hpp"
 
 #include <cstddef>
@@ -149,7 +150,27 @@ model::LinearReference point_linear_reference(const model::CaseSpec& spec);
 // divergence speed); NaN when either is unknown.
 double onset_ratio(const FlutterBoundary& boundary, const model::LinearReference& linear);
 
-// Searches every point; each round asks for the next speeds of every point not done.
+// The flutter search as a client of the adaptive-study driver (adaptive_study.hpp): one
+// FlutterPointSearch per boundary point, whose evaluation cases are the point's case with
+// flow.u_inf set to each speed asked for (group = the point). Rounds at most: max_rounds().
+class FlutterStudy final : public AdaptiveClient {
+  public:
+    FlutterStudy(std::vector<model::CaseSpec> points, const FlutterSettings& settings);
+    std::vector<AdaptiveCase> next_round() override;
+    void add_results(std::span<const CaseResult> rows) override;
+    // One per point: the boundary so far (status searching until the point ends).
+    std::vector<FlutterBoundary> boundaries() const;
+    std::size_t max_rounds() const { return m_settings.max_evaluations + 1; }
+
+  private:
+    std::vector<model::CaseSpec> m_points;
+    FlutterSettings m_settings;
+    std::vector<FlutterPointSearch> m_searches;
+    std::vector<FlutterRequest> m_asked; // the last round's requests, in case order
+};
+
+// Searches every point; each round asks for the next speeds of every point not done (a
+// FlutterStudy of `points` default cases run by run_adaptive, with `round` as the runner).
 FlutterSearchReport search_flutter(std::size_t points, const FlutterSettings& settings,
                                    const FlutterRound& round);
 
