@@ -1,9 +1,7 @@
 #include "wakesweep/study/flutter_search.hpp"
 
-#include "wakesweep/model/conformal_map.hpp"
-#include "wakesweep/model/flutter.hpp"
+#include "wakesweep/model/linear_reference.hpp"
 #include "wakesweep/study/doe.hpp"
-#include "wakesweep/study/metrics.hpp"
 
 #include <fmt/core.h>
 
@@ -17,19 +15,14 @@ namespace {
 
 constexpr double k_nan = std::numeric_limits<double>::quiet_NaN();
 
-double metric(const CaseResult& row, const char* name) {
-    const std::size_t i = metric_position(name);
-    return i < row.metrics.size() ? row.metrics[i] : k_nan;
-}
-
 } // namespace
 
 FlutterSample flutter_sample(const CaseResult& row, double speed) {
     FlutterSample s;
     s.speed = speed;
     s.status = row.status;
-    s.decay_rate = metric(row, "response_decay_rate");
-    s.frequency_hz = metric(row, "response_frequency_hz");
+    s.decay_rate = row.metrics.response_decay_rate;
+    s.frequency_hz = row.metrics.response_frequency_hz;
     s.message = row.message;
     return s;
 }
@@ -230,52 +223,84 @@ void FlutterPointSearch::update() {
     r.message = "searching: " + bracket;
 }
 
-LinearOnset linear_onset(const model::CaseSpec& spec) {
-    LinearOnset out;
-    if (spec.motion.type != model::MotionType::aeroelastic) return out;
+model::LinearReference point_linear_reference(const model::CaseSpec& spec) {
     try {
-        const model::TypicalSection section = model::typical_section(spec);
-        const double scale = section.b * section.omega_alpha; // U = V b omega_alpha
-        const model::FlutterPoint pk = model::flutter_pk(section);
-        out.flutter_speed = pk.speed * scale;
-        out.flutter_frequency_hz = pk.frequency * section.omega_alpha / (2.0 * model::k_pi);
-        out.divergence_speed = model::divergence_speed(section) * scale;
+        if (const std::optional<model::LinearReference> r = model::linear_reference(spec))
+            return *r;
     } catch (const std::exception&) {
         // no linear reference for this section: NaN
     }
-    return out;
+    return {};
 }
 
-double onset_ratio(const FlutterBoundary& b, const LinearOnset& linear) {
+double onset_ratio(const FlutterBoundary& b, const model::LinearReference& linear) {
     if (b.status != FlutterStatus::found && b.status != FlutterStatus::unconverged) return k_nan;
-    if (b.kind == OnsetKind::flutter) return b.speed / linear.flutter_speed;
+    if (b.kind == OnsetKind::flutter) return b.speed / linear.flutter_speed_pk;
     if (b.kind == OnsetKind::divergence) return b.speed / linear.divergence_speed;
     return k_nan;
 }
 
+FlutterStudy::FlutterStudy(std::vector<model::CaseSpec> points, const FlutterSettings& settings)
+    : m_points(std::move(points)), m_settings(settings),
+      m_searches(m_points.size(), FlutterPointSearch(settings)) {}
+
+std::vector<AdaptiveCase> FlutterStudy::next_round() {
+    m_asked.clear();
+    std::vector<AdaptiveCase> cases;
+    for (std::size_t p = 0; p < m_points.size(); ++p)
+        for (const double u : m_searches[p].next_speeds()) {
+            m_asked.push_back({p, u});
+            AdaptiveCase c{m_points[p], p, std::nullopt};
+            c.spec.flow.u_inf = u;
+            cases.push_back(std::move(c));
+        }
+    return cases;
+}
+
+void FlutterStudy::add_results(std::span<const CaseResult> rows) {
+    std::vector<std::vector<FlutterSample>> by_point(m_points.size());
+    for (std::size_t i = 0; i < rows.size() && i < m_asked.size(); ++i)
+        by_point[m_asked[i].point].push_back(flutter_sample(rows[i], m_asked[i].speed));
+    for (std::size_t p = 0; p < m_points.size(); ++p)
+        if (!by_point[p].empty()) m_searches[p].add(by_point[p]);
+}
+
+std::vector<FlutterBoundary> FlutterStudy::boundaries() const {
+    std::vector<FlutterBoundary> out;
+    for (const FlutterPointSearch& s : m_searches) out.push_back(s.result());
+    return out;
+}
+
 FlutterSearchReport search_flutter(std::size_t points, const FlutterSettings& settings,
                                    const FlutterRound& round) {
-    std::vector<FlutterPointSearch> searches(points, FlutterPointSearch(settings));
-    FlutterSearchReport report;
-    // Every round adds at least one sample to each point not done, so this bounds the rounds.
-    for (std::size_t guard = 0; guard <= settings.max_evaluations; ++guard) {
+    FlutterStudy study(std::vector<model::CaseSpec>(points), settings);
+    // The round's samples as the rows a case runner would give (flutter_sample reads them back).
+    const RoundRunner runner = [&](std::span<const AdaptiveCase> cases, std::size_t) {
         std::vector<FlutterRequest> requests;
-        for (std::size_t p = 0; p < points; ++p)
-            for (const double u : searches[p].next_speeds()) requests.push_back({p, u});
-        if (requests.empty()) break;
+        for (const AdaptiveCase& c : cases) requests.push_back({c.group, c.spec.flow.u_inf});
+        RoundRun run;
         const std::optional<std::vector<FlutterSample>> samples = round(requests);
-        ++report.rounds;
         if (!samples || samples->size() != requests.size()) {
-            report.interrupted = true;
-            break;
+            run.interrupted = true;
+            return run;
         }
-        std::vector<std::vector<FlutterSample>> by_point(points);
-        for (std::size_t i = 0; i < requests.size(); ++i)
-            by_point[requests[i].point].push_back((*samples)[i]);
-        for (std::size_t p = 0; p < points; ++p)
-            if (!by_point[p].empty()) searches[p].add(by_point[p]);
-    }
-    for (const FlutterPointSearch& s : searches) report.boundaries.push_back(s.result());
+        for (const FlutterSample& s : *samples) {
+            CaseResult row;
+            row.status = s.status;
+            row.message = s.message;
+            row.metrics.response_decay_rate = s.decay_rate;
+            row.metrics.response_frequency_hz = s.frequency_hz;
+            run.rows.emplace_back(std::move(row));
+        }
+        return run;
+    };
+    AdaptiveOptions options;
+    options.max_rounds = study.max_rounds();
+    const AdaptiveReport adaptive = run_adaptive(study, runner, options);
+    FlutterSearchReport report;
+    report.boundaries = study.boundaries();
+    report.interrupted = adaptive.interrupted;
+    report.rounds = adaptive.rounds;
     return report;
 }
 
