@@ -1,6 +1,8 @@
 #include "wakesweep/io/config.hpp"
 
+#include "case_values.hpp"
 #include "yaml_messages.hpp"
+#include "yaml_scalars.hpp"
 
 #include <algorithm>
 #include <array>
@@ -192,150 +194,27 @@ const SchemaIndex& schema_index() {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Suggestions ("did you mean")
+// Scalars, suggestions and messages: the scalar layer shared with study files (yaml_scalars.hpp)
 // ---------------------------------------------------------------------------------------------
 
-std::string lower(std::string_view s) {
-    std::string out(s);
-    for (char& ch : out) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-    return out;
-}
+using detail::closest;
+using detail::describe;
+using detail::did_you_mean;
+using detail::fail;
+using detail::format_real;
+using detail::lower;
+using detail::typo_allowance;
 
-// Optimal-string-alignment distance (Levenshtein plus adjacent transposition), case-blind.
-std::size_t edit_distance(std::string_view a_in, std::string_view b_in) {
-    const std::string a = lower(a_in);
-    const std::string b = lower(b_in);
-    std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
-    for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
-    for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
-    for (std::size_t i = 1; i <= a.size(); ++i) {
-        for (std::size_t j = 1; j <= b.size(); ++j) {
-            const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
-            d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
-            if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
-                d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
-        }
-    }
-    return d[a.size()][b.size()];
-}
-
-// How many edits still count as a typo of a word of this length.
-std::size_t typo_allowance(std::size_t length) {
-    if (length <= 4) return 1;
-    if (length <= 8) return 2;
-    return 3;
-}
-
-// The candidate closest to word within `allowance` edits (a candidate that starts with a
-// word of >= 3 characters counts as one edit away); the first in order on ties.
-template <class Range>
-std::optional<std::string> closest(std::string_view word, const Range& candidates,
-                                   std::size_t allowance) {
-    std::optional<std::string> best;
-    std::size_t best_distance = allowance + 1;
-    for (const auto& candidate : candidates) {
-        const std::string_view c(candidate);
-        std::size_t dist = edit_distance(word, c);
-        if (word.size() >= 3 && lower(c).rfind(lower(word), 0) == 0)
-            dist = std::min<std::size_t>(dist, 1);
-        if (dist < best_distance) {
-            best_distance = dist;
-            best = std::string(c);
-        }
-    }
-    return best;
-}
-
-template <class Range>
-std::optional<std::string> closest(std::string_view word, const Range& candidates) {
-    return closest(word, candidates, typo_allowance(word.size()));
+// The closest of the names of an enumeration (closest() on their copies).
+template <std::size_t N>
+std::optional<std::string> closest_name(std::string_view word,
+                                        const std::array<std::string_view, N>& names) {
+    return closest(word, std::vector<std::string>(names.begin(), names.end()));
 }
 
 std::string last_component(std::string_view key) {
     const std::size_t dot = key.rfind('.');
     return std::string(dot == std::string_view::npos ? key : key.substr(dot + 1));
-}
-
-std::string did_you_mean(const std::optional<std::string>& suggestion) {
-    return suggestion ? fmt::format(" (did you mean '{}'?)", *suggestion) : std::string();
-}
-
-// ---------------------------------------------------------------------------------------------
-// Errors
-// ---------------------------------------------------------------------------------------------
-
-using detail::describe;
-using detail::fail;
-using detail::position;
-
-// ---------------------------------------------------------------------------------------------
-// Scalars
-// ---------------------------------------------------------------------------------------------
-
-constexpr std::string_view k_tag_plain = "?"; // a plain scalar read from text
-constexpr std::string_view k_tag_none = "";   // a scalar built in code (YAML::Node(2.5))
-constexpr std::string_view k_tag_float = "tag:yaml.org,2002:float";
-constexpr std::string_view k_tag_int = "tag:yaml.org,2002:int";
-
-bool is_yaml_bool(std::string_view text) {
-    static const std::set<std::string, std::less<>> k_bools{"true", "false", "yes", "no",
-                                                            "on",   "off",   "y",   "n"};
-    return k_bools.count(lower(text)) != 0;
-}
-
-enum class NumberStatus { ok, not_a_number, not_finite, out_of_range };
-
-// YAML 1.2 core-schema float syntax, strictly: optional sign, decimal digits, optional
-// exponent; .inf/.nan (any case) are recognised only to be rejected as not finite.
-NumberStatus parse_real(std::string_view text, double& value) {
-    std::string_view body = text;
-    if (!body.empty() && (body.front() == '+' || body.front() == '-')) body.remove_prefix(1);
-    const std::string b = lower(body);
-    if (b == ".inf" || b == ".nan" || b == "inf" || b == "nan" || b == "infinity")
-        return NumberStatus::not_finite;
-    if (body.empty() ||
-        !(std::isdigit(static_cast<unsigned char>(body.front())) || body.front() == '.'))
-        return NumberStatus::not_a_number;
-    std::string_view digits = text;
-    if (digits.front() == '+') digits.remove_prefix(1); // from_chars takes '-' but not '+'
-    const char* const last = digits.data() + digits.size();
-    const auto [ptr, ec] = std::from_chars(digits.data(), last, value, std::chars_format::general);
-    if (ec == std::errc::result_out_of_range) return NumberStatus::out_of_range;
-    if (ec != std::errc() || ptr != last) return NumberStatus::not_a_number;
-    return std::isfinite(value) ? NumberStatus::ok : NumberStatus::not_finite;
-}
-
-// Decimal integer syntax only: optional sign and digits.
-NumberStatus parse_int(std::string_view text, int& value) {
-    std::string_view digits = text;
-    if (!digits.empty() && digits.front() == '+') digits.remove_prefix(1);
-    const std::string_view unsigned_part =
-        !digits.empty() && digits.front() == '-' ? digits.substr(1) : digits;
-    if (unsigned_part.empty() ||
-        !std::all_of(unsigned_part.begin(), unsigned_part.end(),
-                     [](char ch) { return std::isdigit(static_cast<unsigned char>(ch)) != 0; }))
-        return NumberStatus::not_a_number;
-    long long wide = 0;
-    const char* const last = digits.data() + digits.size();
-    const auto [ptr, ec] = std::from_chars(digits.data(), last, wide);
-    if (ec == std::errc::result_out_of_range || wide < std::numeric_limits<int>::min() ||
-        wide > std::numeric_limits<int>::max())
-        return NumberStatus::out_of_range;
-    if (ec != std::errc() || ptr != last) return NumberStatus::not_a_number;
-    value = static_cast<int>(wide);
-    return NumberStatus::ok;
-}
-
-// Shortest text that reads back to the same double (fmt's "{}"), with a '.' always in the
-// mantissa ("1.0", "1.0e-05", not "1", "1e-05") so that YAML 1.1 readers such as PyYAML see a
-// float too (they need the dot), and an integral value still reads as a double.
-std::string format_real(double value) {
-    std::string text = fmt::format("{}", value);
-    if (!std::isfinite(value)) return text; // never parsed back: input rejects non-finite values
-    const std::size_t exponent = text.find('e');
-    if (text.substr(0, exponent).find('.') == std::string::npos)
-        text.insert(exponent == std::string::npos ? text.size() : exponent, ".0");
-    return text;
 }
 
 std::string expected_real(Bound bound) {
@@ -381,22 +260,12 @@ void collect(const YAML::Node& map, const std::string& prefix, const std::string
     const std::string valid_keys =
         prefix.empty() ? fmt::format("one of the top-level keys {}", join_list(siblings))
                        : fmt::format("one of the keys of '{}': {}", prefix, join_list(siblings));
-    std::map<std::string, YAML::Mark> seen;
-    for (const auto& pair : map) { // not it->first: that refers into a temporary
-        const YAML::Node key = pair.first;
-        const YAML::Node value = pair.second;
-        if (!key.IsScalar())
-            fail(file, key.Mark(),
-                 fmt::format("{} used as a key{}", describe(key),
-                             prefix.empty() ? "" : " in '" + prefix + "'"),
-                 valid_keys);
-        const std::string& name = key.Scalar();
+    const detail::MapContext context{prefix.empty() ? "" : "'" + prefix + "'", prefix, valid_keys};
+    for (const detail::MapEntry& entry : detail::unique_entries(map, file, context)) {
+        const YAML::Node& key = entry.key;
+        const YAML::Node& value = entry.value;
+        const std::string& name = entry.name;
         const std::string path = join_key(prefix, name);
-        if (const auto [first, inserted] = seen.emplace(name, key.Mark()); !inserted)
-            fail(file, key.Mark(),
-                 fmt::format("duplicate key '{}' (first given at {})", path,
-                             position(first->second)),
-                 "each key at most once in a map");
         if (name.find('.') != std::string::npos)
             fail(file, key.Mark(), fmt::format("dotted key '{}' in a case file", path),
                  fmt::format("nested maps (e.g. '{}:' then '{}:' indented below it)",
@@ -430,43 +299,23 @@ struct Reader {
         return it == given.end() ? nullptr : &it->second;
     }
 
-    // A scalar that should be a number, or an error saying what it is instead.
-    const std::string& number_text(std::string_view key, const Given& g, const char* what,
-                                   const std::string& expected) const {
-        const YAML::Node& v = g.value;
-        if (v.IsNull()) fail(file, g.key.Mark(), fmt::format("{} has no value", key), expected);
-        if (!v.IsScalar() || !(v.Tag() == k_tag_plain || v.Tag() == k_tag_none ||
-                               v.Tag() == k_tag_float || v.Tag() == k_tag_int))
-            fail(file, v.Mark(), fmt::format("{} must be {}, got {}", key, what, describe(v)),
-                 expected);
-        if (is_yaml_bool(v.Scalar()))
-            fail(file, v.Mark(),
-                 fmt::format("{} must be {}, got the boolean '{}'", key, what, v.Scalar()),
-                 expected);
-        return v.Scalar();
+    // A null value is reported at its key; the number itself by the scalar layer.
+    const YAML::Node& value_of(std::string_view key, const Given& g,
+                               const std::string& expected) const {
+        if (g.value.IsNull())
+            fail(file, g.key.Mark(), fmt::format("{} has no value", key), expected);
+        return g.value;
     }
 
     double read_real(std::string_view key, const Given& g, Bound bound) const {
         const std::string expected = expected_real(bound);
-        const std::string& text = number_text(key, g, "a number", expected);
-        double value = 0.0;
-        switch (parse_real(text, value)) {
-        case NumberStatus::ok:
-            break;
-        case NumberStatus::not_a_number:
-            fail(file, g.value.Mark(), fmt::format("{} must be a number, got '{}'", key, text),
-                 expected);
-        case NumberStatus::not_finite:
-            fail(file, g.value.Mark(), fmt::format("{} must be finite, got '{}'", key, text),
-                 expected);
-        case NumberStatus::out_of_range:
-            fail(file, g.value.Mark(),
-                 fmt::format("{} is out of the range of a double, got '{}'", key, text), expected);
-        }
+        const YAML::Node& v = value_of(key, g, expected);
+        const double value = detail::finite_real(v, file, key, expected);
         if (!within(bound, value))
-            fail(file, g.value.Mark(),
+            fail(file, v.Mark(),
                  fmt::format("{} must be {} {}, got {}", key,
-                             bound.kind == Bound::Kind::greater ? ">" : ">=", bound.limit, text),
+                             bound.kind == Bound::Kind::greater ? ">" : ">=", bound.limit,
+                             v.Scalar()),
                  expected);
         return value;
     }
@@ -487,24 +336,8 @@ struct Reader {
     void integer(std::string_view key, int& value, int min) const {
         const Given* g = find(key);
         if (g == nullptr) return;
-        const std::string expected = fmt::format("an integer >= {}", min);
-        const std::string& text = number_text(key, *g, "an integer", expected);
-        int parsed = 0;
-        switch (parse_int(text, parsed)) {
-        case NumberStatus::ok:
-            break;
-        case NumberStatus::not_a_number:
-        case NumberStatus::not_finite:
-            fail(file, g->value.Mark(), fmt::format("{} must be an integer, got '{}'", key, text),
-                 expected);
-        case NumberStatus::out_of_range:
-            fail(file, g->value.Mark(),
-                 fmt::format("{} is out of the range of an int, got '{}'", key, text), expected);
-        }
-        if (parsed < min)
-            fail(file, g->value.Mark(), fmt::format("{} must be >= {}, got {}", key, min, text),
-                 expected);
-        value = parsed;
+        const YAML::Node& v = value_of(key, *g, fmt::format("an integer >= {}", min));
+        value = static_cast<int>(detail::bounded_integer(v, file, key, min, detail::k_int_range));
     }
 
     template <class E, std::size_t N>
@@ -522,7 +355,7 @@ struct Reader {
         if (it == names.end())
             fail(file, v.Mark(),
                  fmt::format("{} has unknown value '{}'{}", key, v.Scalar(),
-                             did_you_mean(closest(v.Scalar(), names))),
+                             did_you_mean(closest_name(v.Scalar(), names))),
                  expected);
         value = static_cast<E>(it - names.begin());
     }
@@ -548,7 +381,7 @@ struct Reader {
             if (it == k_dof_names.end())
                 fail(file, entry.Mark(),
                      fmt::format("{} has unknown entry '{}'{}", key, entry.Scalar(),
-                                 did_you_mean(closest(entry.Scalar(), k_dof_names))),
+                                 did_you_mean(closest_name(entry.Scalar(), k_dof_names))),
                      expected);
             bool& flag = on[static_cast<std::size_t>(it - k_dof_names.begin())];
             if (flag)
@@ -764,6 +597,39 @@ void apply_override(YAML::Node& base, const std::string& dotted_key, const YAML:
         current.reset(next); // rebind (operator= would overwrite the node's content)
     }
     current[parts.back()] = value; // shared, not cloned: Clone would lose its position
+}
+
+namespace {
+
+// The pair of `map` whose key is `name` (the first, as yaml-cpp's lookup), or nullopt.
+std::optional<Given> pair_named(const YAML::Node& map, const std::string& name) {
+    for (const auto& pair : map)
+        if (pair.first.IsScalar() && pair.first.Scalar() == name)
+            return Given{pair.first, pair.second};
+    return std::nullopt;
+}
+
+// The leaf at parts[i..] of a tree of maps, or nullopt. (Nodes are never assigned here: a
+// YAML::Node's operator= overwrites the node it refers to, in the tree.)
+std::optional<Given> leaf_at(const YAML::Node& tree, const std::vector<std::string>& parts,
+                             std::size_t i) {
+    if (!tree.IsMap()) return std::nullopt;
+    std::optional<Given> pair = pair_named(tree, parts[i]);
+    if (!pair || i + 1 == parts.size()) return pair;
+    return leaf_at(pair->value, parts, i + 1);
+}
+
+} // namespace
+
+void detail::check_case_values(const YAML::Node& tree, const std::vector<std::string>& keys,
+                               const std::string& file) {
+    GivenMap given;
+    for (const std::string& key : keys)
+        if (is_case_key(key))
+            if (std::optional<Given> at = leaf_at(tree, split_key(key), 0)) given.emplace(key, *at);
+    CaseSpec scratch;
+    const Reader reader{file, given};
+    visit_schema(scratch, reader);
 }
 
 bool is_case_key(const std::string& dotted_key) {

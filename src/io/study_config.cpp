@@ -1,6 +1,8 @@
 #include "wakesweep/io/study_config.hpp"
 
+#include "case_values.hpp"
 #include "yaml_messages.hpp"
+#include "yaml_scalars.hpp"
 
 #include "wakesweep/io/case_writer.hpp"
 #include "wakesweep/io/config.hpp"
@@ -50,79 +52,29 @@ std::string value_text(const YAML::Node& node) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Scalars (strict, as in case files: no quoted numbers, no booleans, finite)
+// Scalars: the rules of case files (yaml_scalars.hpp): no quoted numbers, no booleans, finite
 // ---------------------------------------------------------------------------------------------
 
-bool plain_scalar(const YAML::Node& node) {
-    if (!node.IsScalar()) return false;
-    const std::string& tag = node.Tag();
-    return tag == "?" || tag.empty() || tag == "tag:yaml.org,2002:float" ||
-           tag == "tag:yaml.org,2002:int";
-}
-
-std::string lower(std::string_view s) {
-    std::string out(s);
-    std::transform(out.begin(), out.end(), out.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    return out;
-}
-
-std::optional<double> parse_real(const std::string& text) {
-    std::string_view digits = text;
-    if (!digits.empty() && digits.front() == '+') digits.remove_prefix(1);
-    if (digits.empty()) return std::nullopt;
-    double value = 0;
-    const char* last = digits.data() + digits.size();
-    const auto [ptr, ec] = std::from_chars(digits.data(), last, value, std::chars_format::general);
-    if (ec != std::errc() || ptr != last) return std::nullopt;
-    return value;
-}
-
-std::optional<std::int64_t> parse_integer(const std::string& text) {
-    std::string_view digits = text;
-    if (!digits.empty() && digits.front() == '+') digits.remove_prefix(1);
-    if (digits.empty()) return std::nullopt;
-    std::int64_t value = 0;
-    const char* last = digits.data() + digits.size();
-    const auto [ptr, ec] = std::from_chars(digits.data(), last, value);
-    if (ec != std::errc() || ptr != last) return std::nullopt;
-    return value;
-}
-
-bool non_finite_text(const std::string& text) {
-    std::string body = lower(text);
-    if (!body.empty() && (body.front() == '+' || body.front() == '-')) body.erase(0, 1);
-    return body == ".inf" || body == ".nan" || body == "inf" || body == "nan" || body == "infinity";
-}
+using detail::format_real;
 
 double real_value(const YAML::Node& node, const std::string& file, const std::string& what) {
-    if (!plain_scalar(node))
-        fail(file, node.Mark(), fmt::format("{} must be a number, got {}", what, describe(node)),
-             "a finite number (unquoted)");
-    const std::string& text = node.Scalar();
-    if (non_finite_text(text))
-        fail(file, node.Mark(), fmt::format("{} must be finite, got '{}'", what, text),
-             "a finite number");
-    const std::optional<double> value = parse_real(text);
-    if (!value || !std::isfinite(*value))
-        fail(file, node.Mark(), fmt::format("{} must be a number, got '{}'", what, text),
-             "a finite number (unquoted)");
-    return *value;
+    return detail::finite_real(node, file, what,
+                               detail::number_tagged(node) ? "a finite number"
+                                                           : "a finite number (unquoted)");
 }
 
 std::int64_t integer_value(const YAML::Node& node, const std::string& file, const std::string& what,
                            std::int64_t minimum) {
-    if (!plain_scalar(node))
-        fail(file, node.Mark(), fmt::format("{} must be an integer, got {}", what, describe(node)),
-             fmt::format("an integer >= {}", minimum));
-    const std::optional<std::int64_t> value = parse_integer(node.Scalar());
-    if (!value)
-        fail(file, node.Mark(), fmt::format("{} must be an integer, got '{}'", what, node.Scalar()),
-             fmt::format("an integer >= {}", minimum));
-    if (*value < minimum)
-        fail(file, node.Mark(), fmt::format("{} must be >= {}, got {}", what, minimum, *value),
-             fmt::format("an integer >= {}", minimum));
-    return *value;
+    return detail::bounded_integer(node, file, what, minimum);
+}
+
+// The integer a node holds, if it is one (the arguments of range).
+std::optional<std::int64_t> integer_if_any(const YAML::Node& node) {
+    std::int64_t value = 0;
+    if (!detail::number_tagged(node) ||
+        detail::parse_integer(node.Scalar(), value) != detail::NumberStatus::ok)
+        return std::nullopt;
+    return value;
 }
 
 std::string string_value(const YAML::Node& node, const std::string& file, const std::string& what) {
@@ -136,41 +88,11 @@ std::string string_value(const YAML::Node& node, const std::string& file, const 
     return node.Scalar();
 }
 
-// Shortest text that reads back to the same double, with a '.' in the mantissa (as to_yaml).
-std::string format_real(double value) {
-    std::string text = fmt::format("{}", value);
-    const std::size_t exponent = text.find('e');
-    if (text.substr(0, exponent).find('.') == std::string::npos)
-        text.insert(exponent == std::string::npos ? text.size() : exponent, ".0");
-    return text;
-}
-
 // ---------------------------------------------------------------------------------------------
 // Maps
 // ---------------------------------------------------------------------------------------------
 
-// Levenshtein distance, for "did you mean" hints among a few allowed keys.
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-    std::vector<std::size_t> row(b.size() + 1);
-    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-    for (std::size_t i = 1; i <= a.size(); ++i) {
-        std::size_t diagonal = row[0];
-        row[0] = i;
-        for (std::size_t j = 1; j <= b.size(); ++j) {
-            const std::size_t up = row[j];
-            row[j] =
-                std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-            diagonal = up;
-        }
-    }
-    return row[b.size()];
-}
-
-struct Entry {
-    std::string name;
-    YAML::Node key;
-    YAML::Node value;
-};
+using Entry = detail::MapEntry;
 
 // The pairs of a map, keys checked to be unique scalars and, when `allowed` is not empty,
 // among `allowed`.
@@ -178,33 +100,14 @@ std::vector<Entry> entries(const YAML::Node& map, const std::string& file, const
                            const std::vector<std::string>& allowed) {
     const std::string expected =
         allowed.empty() ? std::string("a dotted case key") : "one of the keys " + join(allowed);
-    std::vector<Entry> out;
-    std::map<std::string, YAML::Mark> seen;
-    for (const auto& pair : map) { // by value: it->first would refer into a temporary
-        const YAML::Node key = pair.first;
-        const YAML::Node value = pair.second;
-        if (!key.IsScalar())
-            fail(file, key.Mark(), fmt::format("{} used as a key in {}", describe(key), where),
-                 expected);
-        const std::string& name = key.Scalar();
-        if (const auto [first, inserted] = seen.emplace(name, key.Mark()); !inserted)
-            fail(file, key.Mark(),
-                 fmt::format("duplicate key '{}' in {} (first given at {})", name, where,
-                             position(first->second)),
-                 "each key at most once in a map");
-        if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
-            std::string hint;
-            std::size_t best = 3; // at most two edits away
-            for (const std::string& a : allowed)
-                if (const std::size_t d = edit_distance(lower(name), lower(a)); d < best) {
-                    best = d;
-                    hint = fmt::format(" (did you mean '{}'?)", a);
-                }
-            fail(file, key.Mark(), fmt::format("unknown key '{}' in {}{}", name, where, hint),
-                 expected);
-        }
-        out.push_back({name, key, value});
-    }
+    std::vector<Entry> out = detail::unique_entries(map, file, {where, "", expected});
+    if (!allowed.empty())
+        for (const Entry& e : out)
+            if (std::find(allowed.begin(), allowed.end(), e.name) == allowed.end())
+                fail(file, e.key.Mark(),
+                     fmt::format("unknown key '{}' in {}{}", e.name, where,
+                                 detail::did_you_mean(detail::closest(e.name, allowed))),
+                     expected);
     return out;
 }
 
@@ -318,6 +221,46 @@ class SweepReader {
         return m_values.size() - 1;
     }
 
+    // The canonical texts of the values a generator (linspace, logspace, geomspace, range) makes;
+    // `what` names it in messages ("linspace of 'flow.u_inf'").
+    std::vector<std::string> generated_texts(const Entry& g, const std::string& what,
+                                             const std::string& args_expected) const {
+        const YAML::Node& args = g.value;
+        std::vector<std::string> texts;
+        try {
+            if (g.name == "range") {
+                const auto i0 = integer_if_any(args[0]);
+                const auto i1 = integer_if_any(args[1]);
+                const auto i2 = integer_if_any(args[2]);
+                if (i0 && i1 && i2) {
+                    for (const std::int64_t v : study::range_integers(*i0, *i1, *i2))
+                        texts.push_back(std::to_string(v));
+                } else {
+                    const double a = real_value(args[0], m_file, what + ": start");
+                    const double b = real_value(args[1], m_file, what + ": stop");
+                    const double s = real_value(args[2], m_file, what + ": step");
+                    for (const double v : study::range_values(a, b, s))
+                        texts.push_back(format_real(v));
+                }
+            } else {
+                const bool log = g.name == "logspace";
+                const double a =
+                    real_value(args[0], m_file, what + (log ? ": start exponent" : ": start"));
+                const double b =
+                    real_value(args[1], m_file, what + (log ? ": stop exponent" : ": stop"));
+                const std::int64_t n = integer_value(args[2], m_file, what + ": num", 1);
+                const std::vector<double> v = g.name == "linspace" ? study::linspace(a, b, n)
+                                              : log                ? study::logspace(a, b, n)
+                                                                   : study::geomspace(a, b, n);
+                for (const double x : v) texts.push_back(format_real(x));
+            }
+        } catch (const std::invalid_argument& error) {
+            fail(m_file, args.Mark(), fmt::format("{}: {}", what, error.what()),
+                 "arguments " + args_expected + " giving at least one value");
+        }
+        return texts;
+    }
+
     // The values of one key: a list, or a generator map.
     std::vector<std::size_t> read_values(const Entry& e, const Path& where) {
         const YAML::Node& spec = e.value;
@@ -363,42 +306,8 @@ class SweepReader {
                  fmt::format("{} of '{}' takes three arguments, got {}", g.name, e.name,
                              describe(args)),
                  "a list " + args_expected);
-        const std::string what = fmt::format("{} of '{}'", g.name, e.name);
-        std::vector<std::string> texts;
-        try {
-            if (g.name == "range") {
-                const auto i0 =
-                    plain_scalar(args[0]) ? parse_integer(args[0].Scalar()) : std::nullopt;
-                const auto i1 =
-                    plain_scalar(args[1]) ? parse_integer(args[1].Scalar()) : std::nullopt;
-                const auto i2 =
-                    plain_scalar(args[2]) ? parse_integer(args[2].Scalar()) : std::nullopt;
-                if (i0 && i1 && i2) {
-                    for (const std::int64_t v : study::range_integers(*i0, *i1, *i2))
-                        texts.push_back(std::to_string(v));
-                } else {
-                    const double a = real_value(args[0], m_file, what + ": start");
-                    const double b = real_value(args[1], m_file, what + ": stop");
-                    const double s = real_value(args[2], m_file, what + ": step");
-                    for (const double v : study::range_values(a, b, s))
-                        texts.push_back(format_real(v));
-                }
-            } else {
-                const bool log = g.name == "logspace";
-                const double a =
-                    real_value(args[0], m_file, what + (log ? ": start exponent" : ": start"));
-                const double b =
-                    real_value(args[1], m_file, what + (log ? ": stop exponent" : ": stop"));
-                const std::int64_t n = integer_value(args[2], m_file, what + ": num", 1);
-                const std::vector<double> v = g.name == "linspace" ? study::linspace(a, b, n)
-                                              : log                ? study::logspace(a, b, n)
-                                                                   : study::geomspace(a, b, n);
-                for (const double x : v) texts.push_back(format_real(x));
-            }
-        } catch (const std::invalid_argument& error) {
-            fail(m_file, args.Mark(), fmt::format("{}: {}", what, error.what()),
-                 "arguments " + args_expected + " giving at least one value");
-        }
+        const std::vector<std::string> texts =
+            generated_texts(g, fmt::format("{} of '{}'", g.name, e.name), args_expected);
         for (std::size_t i = 0; i < texts.size(); ++i)
             out.push_back(
                 add_value(YAML::Node(texts[i]), e.key.Mark(), spec.Mark(),
@@ -812,6 +721,18 @@ void check_limits(const model::CaseSpec& spec, const StudyLimits& limits, const 
              "fewer steps, a larger limits.max_case_memory_mb, or --ignore-limits");
 }
 
+// The values of the base that the sweep overrides: no case reads them, but a NaN or a bad value
+// written in the file is an error wherever it is (detail::check_case_values).
+void check_overridden(const YAML::Node& base, const std::vector<std::string>& swept,
+                      const std::string& file) {
+    try {
+        detail::check_case_values(base, swept, file);
+    } catch (const InputError& e) {
+        throw InputError(e.file(), e.line(), e.column(),
+                         e.problem() + " (in base, where the sweep overrides it)", e.expected());
+    }
+}
+
 } // namespace
 
 void check_case_limits(const model::CaseSpec& spec, const std::string& path,
@@ -826,8 +747,10 @@ void check_case_limits(const model::CaseSpec& spec, const std::string& path,
     check_limits(spec, limits, path, root, {}, {}, first, 0);
 }
 
-Study parse_study_text(const std::string& text, const std::string& filename,
-                       const StudyLoadOptions& options) {
+namespace {
+
+// The one YAML document of a study file, a map.
+YAML::Node study_root(const std::string& text, const std::string& filename) {
     std::vector<YAML::Node> documents;
     try {
         documents = YAML::LoadAll(text);
@@ -845,68 +768,206 @@ Study parse_study_text(const std::string& text, const std::string& filename,
     if (!root.IsMap())
         fail(filename, root.Mark(), fmt::format("the study must be a map, got {}", describe(root)),
              top_expected);
+    return root;
+}
 
+// The `study:` block (name, seed, description) into `study`.
+void read_study_block(const Entry& meta, const std::string& filename, Study& study) {
+    if (meta.value.IsNull()) return;
+    if (!meta.value.IsMap())
+        fail(filename, meta.value.Mark(),
+             fmt::format("study must be a map, got {}", describe(meta.value)),
+             "{name: TEXT, seed: INTEGER, description: TEXT}");
+    for (const Entry& e : entries(meta.value, filename, "study", {"name", "seed", "description"})) {
+        if (e.name == "name") {
+            study.name = string_value(e.value, filename, "study.name");
+            if (study.name.empty() || study.name.find_first_of("/\\\n") != std::string::npos)
+                fail(filename, e.value.Mark(),
+                     fmt::format("study.name '{}' is empty or has a '/', '\\' or newline",
+                                 study.name),
+                     "a non-empty one-line name");
+        }
+        if (e.name == "seed")
+            study.seed =
+                static_cast<std::uint64_t>(integer_value(e.value, filename, "study.seed", 0));
+        if (e.name == "description")
+            study.description = string_value(e.value, filename, "study.description");
+    }
+}
+
+// The entries of a study file's top-level map and the sweep read from them.
+struct StudyParts {
+    const Entry* base = nullptr;
+    const Entry* sweep = nullptr;
+    const Entry* flutter = nullptr;
+    YAML::Mark count_mark; // where an error about the cases as a whole points
+};
+
+// The case tree of case `settings` of the sweep: the base of a fresh parse of the text (YAML::
+// Clone would reset the positions) with the case's overrides, so that each case sees only its
+// own overrides and every error points into the file. The written values are taken from the
+// same fresh tree: a node of another document would make yaml-cpp merge that document's whole
+// memory into this one, per case.
+YAML::Node case_tree(const std::string& text, const std::string& filename,
+                     const std::vector<study::Setting>& settings,
+                     const std::vector<ValueRef>& values) {
+    const YAML::Node fresh_root = YAML::Load(text);
+    // No `base:` (optional: all defaults): a fresh map, not the invalid node operator[]
+    // gives for a missing key (assigning to that throws yaml-cpp's "invalid node").
+    const YAML::Node given = fresh_root["base"];
+    YAML::Node base = given.IsDefined() ? given : YAML::Node(YAML::NodeType::Map);
+    for (const study::Setting& s : settings) {
+        const ValueRef& ref = values[s.value];
+        try {
+            apply_override(base, s.key,
+                           ref.path.empty() ? YAML::Node(ref.node.Scalar())
+                                            : at_path(fresh_root, ref.path));
+        } catch (const std::invalid_argument& e) {
+            fail(filename, values[s.value].key_mark, e.what(),
+                 "base to have maps where the swept key's groups are");
+        }
+    }
+    return base;
+}
+
+// parse_case of case #k's tree, its errors completed with the case and, for a generated
+// value (which has no position of its own), pointed at its generator.
+model::CaseSpec parse_sweep_case(const YAML::Node& tree, const std::string& filename, std::size_t k,
+                                 const std::vector<study::Setting>& settings,
+                                 const std::vector<ValueRef>& values) {
+    try {
+        return parse_case(tree, filename);
+    } catch (const InputError& e) {
+        const std::string where =
+            fmt::format("in case #{} of the sweep: {}", k, settings_text(settings, values));
+        if (e.line() == 0) { // a generated value: point at its generator
+            const ValueRef* culprit = nullptr;
+            for (const study::Setting& s : settings)
+                if (!values[s.value].generated.empty() &&
+                    e.problem().find(s.key) != std::string::npos)
+                    culprit = &values[s.value];
+            for (const study::Setting& s : settings)
+                if (culprit == nullptr && !values[s.value].generated.empty())
+                    culprit = &values[s.value];
+            if (culprit != nullptr) {
+                const YAML::Mark& m = culprit->origin;
+                throw InputError(
+                    filename, m.is_null() ? 0 : m.line + 1, m.is_null() ? 0 : m.column + 1,
+                    e.problem() + " (" + culprit->generated + ", " + where + ")", e.expected());
+            }
+        }
+        throw InputError(e.file(), e.line(), e.column(), e.problem() + " (" + where + ")",
+                         e.expected());
+    }
+}
+
+// The resolved study: the base in full when it is a valid case by itself.
+std::string resolved_study_yaml(const Study& study, const StudyParts& parts,
+                                const std::string& filename) {
+    std::string base_text;
+    const YAML::Node written_base =
+        parts.base != nullptr ? parts.base->value : YAML::Node(YAML::NodeType::Null);
+    try {
+        base_text = to_yaml(parse_case(written_base, filename));
+    } catch (const InputError&) {
+        base_text = emit(written_base) + "\n";
+    }
+    YAML::Emitter meta;
+    meta << YAML::BeginMap << YAML::Key << "name" << YAML::Value << study.name << YAML::Key
+         << "seed" << YAML::Value << study.seed;
+    if (!study.description.empty())
+        meta << YAML::Key << "description" << YAML::Value << study.description;
+    meta << YAML::EndMap;
+    std::string out =
+        fmt::format("# Resolved study, written by wakesweep {} from {}: {} {}.\n"
+                    "# A study file itself: running it gives the same cases and ids. The base "
+                    "has\n# every key; the sweep{} as given.\n",
+                    library_version(), filename, study.case_count,
+                    study.flutter ? "flutter boundary points" : "cases",
+                    study.flutter ? " and the flutter block are" : " is") +
+        "study:\n" + indent(meta.c_str(), 2) + "base:\n" + indent(base_text, 2);
+    if (parts.sweep != nullptr) out += "sweep:\n" + indent(emit(parts.sweep->value), 2);
+    if (parts.flutter != nullptr) out += "flutter:\n" + indent(emit(parts.flutter->value), 2);
+    return out;
+}
+
+// The number of cases of the sweep (1 without one: a flutter study's base), within the limits.
+std::size_t checked_case_count(const Study& study, const StudyParts& parts,
+                               const study::Design& design, const std::string& filename,
+                               const StudyLoadOptions& options) {
+    std::size_t count = 1;
+    if (parts.sweep != nullptr) {
+        try {
+            count = study::case_count(design);
+        } catch (const std::exception& e) {
+            fail(filename, parts.sweep->key.Mark(), e.what(),
+                 fmt::format("at most {} cases", study::k_max_cases));
+        }
+    }
+    if (!options.ignore_limits && count > study.limits.max_cases)
+        fail(filename, parts.count_mark,
+             fmt::format("the sweep makes {} cases (the product of its factors), over "
+                         "limits.max_cases = {}",
+                         count, study.limits.max_cases),
+             "a smaller sweep, a larger limits.max_cases, or --ignore-limits");
+    return count;
+}
+
+// Each case of a study differs from the others: case c's id is new in `by_id` (case index by
+// id), else an error at `mark` naming both cases (or an FNV-1a collision, when the study keeps
+// its cases to compare them; a streamed study cannot tell).
+void check_new_id(std::unordered_map<std::string, std::size_t>& by_id, const Study& study,
+                  const StudyCase& c, const Parameters& parameters, bool streamed,
+                  const std::string& filename, const YAML::Mark& mark,
+                  const std::string& settings_line) {
+    const std::size_t k = c.index;
+    if (const auto [first, inserted] = by_id.emplace(c.id, k); !inserted) {
+        const bool same =
+            streamed
+                ? true
+                : study::canonical_text(canonical_parameters(study.cases[first->second].spec)) ==
+                      study::canonical_text(parameters);
+        fail(filename, mark,
+             same ? fmt::format("cases #{} and #{} of the sweep are the same case (id {}): "
+                                "#{} sets {}",
+                                first->second, k, c.id, k, settings_line)
+                  : fmt::format("cases #{} and #{} have different parameters but the same "
+                                "hash {} (an FNV-1a collision)",
+                                first->second, k, c.id),
+             "every case of a study to differ in a key that defines it");
+    }
+}
+
+} // namespace
+
+Study parse_study_text(const std::string& text, const std::string& filename,
+                       const StudyLoadOptions& options) {
+    const YAML::Node root = study_root(text, filename);
     const std::vector<Entry> top =
         entries(root, filename, "the study file", {"study", "base", "sweep", "flutter", "limits"});
     Study study;
     study.file = filename;
     study.name = std::filesystem::path(filename).stem().string();
-
-    if (const Entry* meta = find(top, "study"); meta != nullptr && !meta->value.IsNull()) {
-        if (!meta->value.IsMap())
-            fail(filename, meta->value.Mark(),
-                 fmt::format("study must be a map, got {}", describe(meta->value)),
-                 "{name: TEXT, seed: INTEGER, description: TEXT}");
-        for (const Entry& e :
-             entries(meta->value, filename, "study", {"name", "seed", "description"})) {
-            if (e.name == "name") {
-                study.name = string_value(e.value, filename, "study.name");
-                if (study.name.empty() || study.name.find_first_of("/\\\n") != std::string::npos)
-                    fail(filename, e.value.Mark(),
-                         fmt::format("study.name '{}' is empty or has a '/', '\\' or newline",
-                                     study.name),
-                         "a non-empty one-line name");
-            }
-            if (e.name == "seed")
-                study.seed =
-                    static_cast<std::uint64_t>(integer_value(e.value, filename, "study.seed", 0));
-            if (e.name == "description")
-                study.description = string_value(e.value, filename, "study.description");
-        }
-    }
+    if (const Entry* meta = find(top, "study")) read_study_block(*meta, filename, study);
     if (const Entry* limits = find(top, "limits")) study.limits = read_limits(*limits, filename);
-    const Entry* base_entry = find(top, "base");
-    if (base_entry != nullptr && !base_entry->value.IsNull() && !base_entry->value.IsMap())
-        fail(filename, base_entry->value.Mark(),
-             fmt::format("base must be a case (a map), got {}", describe(base_entry->value)),
+    StudyParts parts{find(top, "base"), find(top, "sweep"), find(top, "flutter"), root.Mark()};
+    if (parts.base != nullptr && !parts.base->value.IsNull() && !parts.base->value.IsMap())
+        fail(filename, parts.base->value.Mark(),
+             fmt::format("base must be a case (a map), got {}", describe(parts.base->value)),
              "a map with the keys of a case file");
-    const Entry* sweep_entry = find(top, "sweep");
-    const Entry* flutter_entry = find(top, "flutter");
-    if (sweep_entry == nullptr && flutter_entry == nullptr)
+    if (parts.sweep == nullptr && parts.flutter == nullptr)
         fail(filename, root.Mark(), "the study has no sweep",
              "a 'sweep:' map with at least one of grid, zip, list, lhs (or a 'flutter:' block)");
-    if (flutter_entry != nullptr) study.flutter = read_flutter(*flutter_entry, filename);
+    if (parts.sweep != nullptr) parts.count_mark = parts.sweep->key.Mark();
+    if (parts.flutter != nullptr) study.flutter = read_flutter(*parts.flutter, filename);
 
     SweepReader reader(filename, study.seed);
-    if (sweep_entry != nullptr) reader.read(sweep_entry->key, sweep_entry->value);
+    if (parts.sweep != nullptr) reader.read(parts.sweep->key, parts.sweep->value);
+    if (parts.base != nullptr) check_overridden(parts.base->value, reader.swept_keys(), filename);
     const study::Design& design = reader.design();
     const std::vector<ValueRef>& values = reader.values();
-    std::size_t count = 1; // a flutter study without a sweep has one point: the base
-    if (sweep_entry != nullptr) {
-        try {
-            count = study::case_count(design);
-        } catch (const std::exception& e) {
-            fail(filename, sweep_entry->key.Mark(), e.what(),
-                 fmt::format("at most {} cases", study::k_max_cases));
-        }
-    }
+    const std::size_t count = checked_case_count(study, parts, design, filename, options);
     study.case_count = count;
-    if (!options.ignore_limits && count > study.limits.max_cases)
-        fail(filename, sweep_entry != nullptr ? sweep_entry->key.Mark() : root.Mark(),
-             fmt::format("the sweep makes {} cases (the product of its factors), over "
-                         "limits.max_cases = {}",
-                         count, study.limits.max_cases),
-             "a smaller sweep, a larger limits.max_cases, or --ignore-limits");
     if (study.flutter) {
         if (const auto u = reader.swept_at().find("flow.u_inf"); u != reader.swept_at().end())
             fail(filename, u->second,
@@ -919,114 +980,33 @@ Study parse_study_text(const std::string& text, const std::string& filename,
     if (!options.on_case) study.cases.reserve(count);
     std::unordered_map<std::string, std::size_t> by_id;
     for (std::size_t k = 0; k < count; ++k) {
-        const std::vector<study::Setting> settings = sweep_entry != nullptr
+        const std::vector<study::Setting> settings = parts.sweep != nullptr
                                                          ? study::case_settings(design, k)
                                                          : std::vector<study::Setting>{};
-        // A fresh tree per case (YAML::Clone would reset the positions), so that each case
-        // sees only its own overrides and every error points into the file.
-        // The written values are taken from the same fresh tree: a node of another document
-        // would make yaml-cpp merge that document's whole memory into this one, per case.
-        const YAML::Node fresh_root = YAML::Load(text);
-        // No `base:` (optional: all defaults): a fresh map, not the invalid node operator[]
-        // gives for a missing key (assigning to that throws yaml-cpp's "invalid node").
-        const YAML::Node given = fresh_root["base"];
-        YAML::Node base = given.IsDefined() ? given : YAML::Node(YAML::NodeType::Map);
-        for (const study::Setting& s : settings) {
-            const ValueRef& ref = values[s.value];
-            try {
-                apply_override(base, s.key,
-                               ref.path.empty() ? YAML::Node(ref.node.Scalar())
-                                                : at_path(fresh_root, ref.path));
-            } catch (const std::invalid_argument& e) {
-                fail(filename, values[s.value].key_mark, e.what(),
-                     "base to have maps where the swept key's groups are");
-            }
-        }
+        const YAML::Node base = case_tree(text, filename, settings, values);
         StudyCase c;
         c.index = k;
-        try {
-            c.spec = parse_case(base, filename);
-        } catch (const InputError& e) {
-            const std::string where =
-                fmt::format("in case #{} of the sweep: {}", k, settings_text(settings, values));
-            if (e.line() == 0) { // a generated value: point at its generator
-                const ValueRef* culprit = nullptr;
-                for (const study::Setting& s : settings)
-                    if (!values[s.value].generated.empty() &&
-                        e.problem().find(s.key) != std::string::npos)
-                        culprit = &values[s.value];
-                for (const study::Setting& s : settings)
-                    if (culprit == nullptr && !values[s.value].generated.empty())
-                        culprit = &values[s.value];
-                if (culprit != nullptr) {
-                    const YAML::Mark& m = culprit->origin;
-                    throw InputError(
-                        filename, m.is_null() ? 0 : m.line + 1, m.is_null() ? 0 : m.column + 1,
-                        e.problem() + " (" + culprit->generated + ", " + where + ")", e.expected());
-                }
-            }
-            throw InputError(e.file(), e.line(), e.column(), e.problem() + " (" + where + ")",
-                             e.expected());
-        }
+        c.spec = parse_sweep_case(base, filename, k, settings, values);
         if (study.flutter)
-            prepare_flutter_point(c.spec, *study.flutter, filename, *flutter_entry,
-                                  sweep_entry != nullptr
+            prepare_flutter_point(c.spec, *study.flutter, filename, *parts.flutter,
+                                  parts.sweep != nullptr
                                       ? fmt::format(" (case #{} of the sweep: {})", k,
                                                     settings_text(settings, values))
                                       : std::string());
         if (!options.ignore_limits)
-            check_limits(c.spec, study.limits, filename, base, settings, values,
-                         sweep_entry != nullptr ? sweep_entry->key.Mark() : root.Mark(), k);
+            check_limits(c.spec, study.limits, filename, base, settings, values, parts.count_mark,
+                         k);
         const Parameters parameters = canonical_parameters(c.spec);
         c.id = study::case_hash(parameters);
-        if (const auto [first, inserted] = by_id.emplace(c.id, k); !inserted) {
-            const bool same = options.on_case ? true
-                                              : study::canonical_text(canonical_parameters(
-                                                    study.cases[first->second].spec)) ==
-                                                    study::canonical_text(parameters);
-            fail(filename, sweep_entry != nullptr ? sweep_entry->key.Mark() : root.Mark(),
-                 same ? fmt::format("cases #{} and #{} of the sweep are the same case (id {}): "
-                                    "#{} sets {}",
-                                    first->second, k, c.id, k, settings_text(settings, values))
-                      : fmt::format("cases #{} and #{} have different parameters but the same "
-                                    "hash {} (an FNV-1a collision)",
-                                    first->second, k, c.id),
-                 "every case of a study to differ in a key that defines it");
-        }
+        check_new_id(by_id, study, c, parameters, static_cast<bool>(options.on_case), filename,
+                     parts.count_mark, settings_text(settings, values));
         c.swept = swept_values(c.spec, study.swept_keys);
         if (options.on_case)
             options.on_case(study, c);
         else
             study.cases.push_back(std::move(c));
     }
-
-    // The resolved study: the base in full when it is a valid case by itself.
-    std::string base_text;
-    const YAML::Node written_base =
-        base_entry != nullptr ? base_entry->value : YAML::Node(YAML::NodeType::Null);
-    try {
-        base_text = to_yaml(parse_case(written_base, filename));
-    } catch (const InputError&) {
-        base_text = emit(written_base) + "\n";
-    }
-    YAML::Emitter meta;
-    meta << YAML::BeginMap << YAML::Key << "name" << YAML::Value << study.name << YAML::Key
-         << "seed" << YAML::Value << study.seed;
-    if (!study.description.empty())
-        meta << YAML::Key << "description" << YAML::Value << study.description;
-    meta << YAML::EndMap;
-    study.resolved_yaml =
-        fmt::format("# Resolved study, written by wakesweep {} from {}: {} {}.\n"
-                    "# A study file itself: running it gives the same cases and ids. The base "
-                    "has\n# every key; the sweep{} as given.\n",
-                    library_version(), filename, count,
-                    study.flutter ? "flutter boundary points" : "cases",
-                    study.flutter ? " and the flutter block are" : " is") +
-        "study:\n" + indent(meta.c_str(), 2) + "base:\n" + indent(base_text, 2);
-    if (sweep_entry != nullptr)
-        study.resolved_yaml += "sweep:\n" + indent(emit(sweep_entry->value), 2);
-    if (flutter_entry != nullptr)
-        study.resolved_yaml += "flutter:\n" + indent(emit(flutter_entry->value), 2);
+    study.resolved_yaml = resolved_study_yaml(study, parts, filename);
     return study;
 }
 

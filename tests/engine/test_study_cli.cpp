@@ -192,6 +192,29 @@ TEST_CASE("plan prints the cases and writes nothing, a bad study exits 2", "[cli
     CHECK_FALSE(fs::exists(dir / "out")); // validated before anything is written
 }
 
+// Issue 10: a NaN in the base for a key that the sweep overrides was read by no case, so the
+// study planned and ran with exit 0. Now it stops at the NaN (file:line:col) before any case runs.
+TEST_CASE("a NaN in the base that the sweep overrides stops plan and run at the NaN",
+          "[cli][study]") {
+    const fs::path dir = scratch("base_nan");
+    const fs::path study = dir / "nan.yaml";
+    std::ofstream(study) << "base:\n"
+                            "  flow: {u_inf: .nan}\n"
+                            "  solver: {dt: 5.0e-3, t_end: 0.02}\n"
+                            "sweep:\n"
+                            "  grid: {flow.u_inf: [6.0, 8.0]}\n";
+    const std::string located = "nan.yaml:2:17: error: flow.u_inf must be finite, got '.nan'";
+    const Result plan = run_cli("plan '" + study.string() + "'");
+    INFO(plan.output);
+    CHECK(plan.code == 2);
+    CHECK(plan.output.find(located) != std::string::npos);
+    const Result run = run_cli("run '" + study.string() + "' -o '" + (dir / "out").string() + "'");
+    INFO(run.output);
+    CHECK(run.code == 2);
+    CHECK(run.output.find(located) != std::string::npos);
+    CHECK_FALSE(fs::exists(dir / "out")); // no case ran, nothing was written
+}
+
 TEST_CASE("run writes the outputs, a second run resumes without re-running anything",
           "[cli][study]") {
     const fs::path dir = scratch("resume");

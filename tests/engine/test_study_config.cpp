@@ -317,3 +317,95 @@ TEST_CASE("a flutter block: points from the sweep or the base alone, about alpha
           std::vector<std::string>{"section.mu", "section.equilibrium.alpha_deg", "flow.u_inf"});
     CHECK(e.swept == std::vector<std::string>{"0.06", "1.0", "23.5"});
 }
+
+namespace {
+
+// what() of the InputError that parsing a study text (or, with `as_case`, a case text) throws.
+std::string error_of(const std::string& text, bool as_case = false) {
+    try {
+        if (as_case)
+            io::parse_case_text(text, "f.yaml");
+        else
+            io::parse_study_text(text, "f.yaml");
+    } catch (const io::InputError& e) {
+        return e.what();
+    }
+    return "(accepted)";
+}
+
+} // namespace
+
+// Both file kinds read scalars, suggest keys and scan maps with one layer (src/io/
+// yaml_scalars.hpp): the same mistake gives the same message in a case file and in a study.
+TEST_CASE("case and study files share one scalar layer: types, suggestions, duplicates",
+          "[io][study_config][config]") {
+    struct Bad {
+        std::string text;
+        bool as_case;
+        std::string where;   // "LINE:COL"
+        std::string message; // substring of what()
+    };
+    const std::string flutter_base = "base: {motion: {type: aeroelastic, initial: {alpha_deg: "
+                                     "0.5}}}\n";
+    const std::vector<Bad> cases = {
+        // Wrong types: quoted numbers, booleans, lists, out of range, not finite.
+        {"flow: {u_inf: \"5\"}", true, "1:15",
+         "flow.u_inf must be a number, got the quoted "
+         "string '5'"},
+        {flutter_base + "flutter: {speed: {min: \"5\", max: 9.0}}", false, "2:24",
+         "flutter.speed.min must be a number, got the quoted string '5'"},
+        {"flow: {u_inf: true}", true, "1:15", "flow.u_inf must be a number, got the boolean"},
+        {flutter_base + "flutter: {speed: {min: yes, max: 9.0}}", false, "2:24",
+         "flutter.speed.min must be a number, got the boolean 'yes'"},
+        {"flow: {u_inf: 1e999}", true, "1:15", "flow.u_inf is out of the range of a double"},
+        {flutter_base + "flutter: {speed: {min: 1.0, max: 1e999}}", false, "2:34",
+         "flutter.speed.max is out of the range of a double, got '1e999'"},
+        {"flow: {u_inf: -.Inf}", true, "1:15", "flow.u_inf must be finite, got '-.Inf'"},
+        {"base: {}\nsweep: {grid: {flow.u_inf: {linspace: [1.0, .INF, 3]}}}", false, "2:45",
+         "linspace of 'flow.u_inf': stop must be finite, got '.INF'"},
+        {"solver: {threads: 99999999999}", true, "1:19",
+         "solver.threads is out of the range of an int, got '99999999999'"},
+        {"base: {}\nsweep: {lhs: {samples: 99999999999999999999, bounds: {section.mu: [0.1, "
+         "0.2]}}}",
+         false, "2:24", "lhs samples is out of the range of a 64-bit integer"},
+        {"output: {wake_every: -1}", true, "1:22", "output.wake_every must be >= 0, got -1"},
+        {"base: {}\nlimits: {max_steps: 0}\nsweep: {grid: {flow.u_inf: [1.0]}}", false, "2:21",
+         "limits.max_steps must be >= 1, got 0"},
+        {"output: {wake_every: +-1}", true, "1:22", "output.wake_every must be an integer"},
+        // Unknown keys: one edit distance (optimal string alignment, case-blind) and one
+        // allowance (1 edit up to 4 characters, 2 up to 8, then 3) in both.
+        {"section: {chrod: 1.0}", true, "1:11",
+         "unknown key 'section.chrod' (did you mean "
+         "'chord'?)"},
+        {"base: {}\nsweep: {lhs: {smaples: 4, bounds: {section.mu: [0.1, 0.2]}}}", false, "2:15",
+         "unknown key 'smaples' in lhs (did you mean 'samples'?)"},
+        {"study: {nmae: x}\nbase: {}\nsweep: {grid: {flow.u_inf: [1.0]}}", false, "1:9",
+         "unknown key 'nmae' in study (did you mean 'name'?)"},
+        {"study: {sd: 1}\nbase: {}\nsweep: {grid: {flow.u_inf: [1.0]}}", false, "1:9",
+         "unknown key 'sd' in study; expected"}, // 2 edits from seed: too far for 2 letters
+        // Duplicates and keys that are not scalars.
+        {"flow: {u_inf: 1.0, u_inf: 2.0}", true, "1:20",
+         "duplicate key 'flow.u_inf' (first given at 1:8)"},
+        {"base: {}\nsweep: {grid: {flow.u_inf: [1.0], flow.u_inf: [2.0]}}", false, "2:35",
+         "duplicate key 'flow.u_inf' in grid (first given at 2:16)"},
+        {"flow: {[a]: 1.0}", true, "1:8", "a list used as a key in 'flow'"},
+        {"base: {}\nsweep: {[a]: 1.0}", false, "2:9", "a list used as a key in sweep"},
+        // A value that the sweep overrides is still checked by its key's rules.
+        {"base: {flow: {u_inf: fast}}\nsweep: {grid: {flow.u_inf: [6.0]}}", false, "1:22",
+         "flow.u_inf must be a number, got 'fast' (in base, where the sweep overrides it)"},
+        {"base: {section: {mu: 0}}\nsweep: {grid: {section.mu: [0.05]}}", false, "1:22",
+         "section.mu must be > 0, got 0 (in base, where the sweep overrides it)"},
+    };
+    for (const Bad& bad : cases) {
+        INFO(bad.text);
+        const std::string what = error_of(bad.text, bad.as_case);
+        INFO(what);
+        CHECK(what.rfind("f.yaml:" + bad.where + ": error: ", 0) == 0);
+        CHECK(what.find(bad.message) != std::string::npos);
+    }
+    // Overridden values that are valid stay overridden.
+    const io::Study s = io::parse_study_text(
+        "base: {flow: {u_inf: 3.0}}\nsweep: {grid: {flow.u_inf: [6.0, 8.0]}}", "f.yaml");
+    REQUIRE(s.cases.size() == 2);
+    CHECK(s.cases[1].spec.flow.u_inf == 8.0);
+}
