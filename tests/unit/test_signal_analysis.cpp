@@ -1,11 +1,13 @@
-// Signal analysis (study/signal_analysis.hpp): damped-sinusoid fit, envelope decay, steady
-// values, flutter-onset interpolation. Every reference is a synthetic signal with a known answer;
+// Signal analysis (study/signal_analysis.hpp): damped-sinusoid fit (checked against the
+// envelope-decay oracle of tests/support/envelope_oracle.hpp), the significant bandwidth,
+// steady values. Every reference is a synthetic signal with a known answer;
 // each test states its tolerance. Noise is white Gaussian from std::mt19937_64 through
 // Box-Muller (both fully specified, so the samples are the same on every platform) at a given
 // SNR = 10 log10(mean square of the clean signal about its mean / noise variance).
 // Tolerances with noise are set above the largest error seen over seeds 1..100 (quoted), so
 // they hold for the fixed seed with margin and still catch a broken estimator.
 
+#include "support/envelope_oracle.hpp"
 #include "wakesweep/study/signal_analysis.hpp"
 
 #include <catch2/catch.hpp>
@@ -418,7 +420,8 @@ TEST_CASE("envelope decay agrees with the pencil", "[signal]") {
             INFO("sigma " << sigma << " SNR " << snr);
             const bool clean = !std::isfinite(snr);
             const std::vector<double> y = synth(k_dt, k_n, 0.5, {{2.3, sigma, 1.0, 0.3}}, snr, 13);
-            const EnvelopeDecay e = fit_envelope_decay(UniformSignal{0.0, k_dt, y});
+            const envelope_oracle::EnvelopeDecay e =
+                envelope_oracle::fit_envelope_decay(UniformSignal{0.0, k_dt, y});
             REQUIRE(e.status == FitStatus::ok);
             const double tol = clean ? (sigma < 0.0 ? 2e-5 : std::max(1e-5 * sigma, 1e-7))
                                      : std::max(5e-3 * std::abs(sigma), 2e-4);
@@ -440,24 +443,28 @@ TEST_CASE("envelope decay agrees with the pencil", "[signal]") {
 
 TEST_CASE("envelope decay: degenerate inputs and a given offset", "[signal]") {
     const std::vector<double> constant(1000, 2.0);
-    CHECK(fit_envelope_decay(UniformSignal{0.0, k_dt, constant}).status ==
+    CHECK(envelope_oracle::fit_envelope_decay(UniformSignal{0.0, k_dt, constant}).status ==
           FitStatus::constant_signal);
     // Fewer than 4 extrema: 1.5 periods (3 half cycles, the first and last dropped).
     const std::vector<double> short_y = synth(k_dt, 650, 0.0, {{2.3, 0.1, 1.0, 0.0}});
-    const EnvelopeDecay e = fit_envelope_decay(UniformSignal{0.0, k_dt, short_y});
+    const envelope_oracle::EnvelopeDecay e =
+        envelope_oracle::fit_envelope_decay(UniformSignal{0.0, k_dt, short_y});
     CHECK(e.status == FitStatus::no_mode);
     CHECK(std::isnan(e.decay_rate));
     std::vector<double> y = synth(k_dt, k_n, 0.25, {{2.3, 0.4, 1.0, 0.3}});
-    EnvelopeOptions given;
+    envelope_oracle::EnvelopeOptions given;
     given.offset = 0.25;
-    const EnvelopeDecay g = fit_envelope_decay(UniformSignal{0.0, k_dt, y}, given);
+    const envelope_oracle::EnvelopeDecay g =
+        envelope_oracle::fit_envelope_decay(UniformSignal{0.0, k_dt, y}, given);
     CHECK(g.offset == 0.25);
     CHECK(g.decay_rate == Approx(0.4).epsilon(1e-5));
     y[100] = std::numeric_limits<double>::quiet_NaN();
-    CHECK(fit_envelope_decay(UniformSignal{0.0, k_dt, y}).status == FitStatus::non_finite);
-    CHECK(fit_envelope_decay(UniformSignal{0.0, k_dt, std::span<const double>(y.data(), 10)})
+    CHECK(envelope_oracle::fit_envelope_decay(UniformSignal{0.0, k_dt, y}).status ==
+          FitStatus::non_finite);
+    CHECK(envelope_oracle::fit_envelope_decay(
+              UniformSignal{0.0, k_dt, std::span<const double>(y.data(), 10)})
               .status == FitStatus::too_few_samples);
-    CHECK(fit_envelope_decay(UniformSignal{0.0, 0.0, constant}).status ==
+    CHECK(envelope_oracle::fit_envelope_decay(UniformSignal{0.0, 0.0, constant}).status ==
           FitStatus::invalid_argument);
 }
 
@@ -566,88 +573,18 @@ TEST_CASE("final value, tail mean and peak deviation", "[signal]") {
     CHECK(std::isnan(tail_mean(UniformSignal{0.0, 1.0, bad}, 10.0)));
 }
 
-TEST_CASE("zero-damping crossing: interpolation and statuses", "[signal][flutter]") {
-    // A linear decay rate g = 0.05 (25 - u): the secant is exact (round-off tolerance).
-    auto linear = [](double u) { return 0.05 * (25.0 - u); };
-    std::vector<DampingSample> s = {{30.0, linear(30.0), 6.0}, {20.0, linear(20.0), 5.0}};
-    DampingCrossing c = find_zero_damping(s);
-    REQUIRE(c.status == CrossingStatus::found);
-    CHECK(c.speed == Approx(25.0).epsilon(1e-14));
-    CHECK(c.speed_low == 20.0);
-    CHECK(c.speed_high == 30.0);
-    CHECK(c.uncertainty == Approx(5.0));
-    CHECK(c.frequency_hz == Approx(5.5));
-    CHECK(propose_next_speed(c) == Approx(25.0));
-
-    // A quadratic g = 0.4 - 0.0008 u^2 (zero at u = sqrt(500)): exact from three samples
-    // (tolerance 1e-12); the secant alone is off by 0.05 m/s.
-    auto quad = [](double u) { return 0.4 - 0.0008 * u * u; };
-    s = {{18.0, quad(18.0)}, {21.0, quad(21.0)}, {24.0, quad(24.0)}};
-    c = find_zero_damping(s);
-    REQUIRE(c.status == CrossingStatus::found);
-    CHECK(c.speed == Approx(std::sqrt(500.0)).epsilon(1e-12));
-    CHECK(std::isnan(c.frequency_hz));
-    CHECK(c.uncertainty == Approx(std::max(c.speed - 21.0, 24.0 - c.speed)));
-    const double secant = 21.0 + 3.0 * quad(21.0) / (quad(21.0) - quad(24.0));
-    CHECK(std::abs(secant - std::sqrt(500.0)) > 0.04);
-
-    // Only the first crossing counts (a hump mode that decays again above it).
-    s = {{10.0, 1.0}, {20.0, -1.0}, {30.0, 1.0}, {40.0, -1.0}};
-    c = find_zero_damping(s);
-    CHECK(c.status == CrossingStatus::found);
-    CHECK(c.speed_high == 20.0);
-    // A sample exactly at zero decay is the onset.
-    s = {{10.0, 1.0}, {20.0, 0.0}, {30.0, -1.0}};
-    CHECK(find_zero_damping(s).speed == 20.0);
-
-    s = {{10.0, 1.0}, {20.0, 0.5}};
-    c = find_zero_damping(s);
-    CHECK(c.status == CrossingStatus::all_decaying);
-    CHECK(c.speed_low == 20.0);
-    CHECK(std::isnan(c.speed));
-    CHECK(std::isnan(propose_next_speed(c)));
-    s = {{10.0, -0.1}, {20.0, -0.5}};
-    c = find_zero_damping(s);
-    CHECK(c.status == CrossingStatus::growing_at_lowest);
-    CHECK(c.speed_high == 10.0);
-    CHECK(find_zero_damping(std::vector<DampingSample>{{10.0, 1.0}}).status ==
-          CrossingStatus::too_few_samples);
-    CHECK(find_zero_damping(std::vector<DampingSample>{}).status ==
-          CrossingStatus::too_few_samples);
-    s = {{10.0, 1.0}, {10.0, -1.0}};
-    CHECK(find_zero_damping(s).status == CrossingStatus::invalid_input);
-    s = {{10.0, 1.0}, {20.0, std::nan("")}};
-    CHECK(find_zero_damping(s).status == CrossingStatus::invalid_input);
-    CHECK(std::string(to_string(CrossingStatus::all_decaying)) == "all_decaying");
-}
-
-TEST_CASE("a bracketing driver converges with propose_next_speed", "[signal][flutter]") {
-    // g(u) = 0.5 (1 - (u / 27.3)^3), bracket [20, 34] as in issue 5: the safeguarded secant
-    // reaches a bracket width of 1e-4 relative in at most 10 evaluations; the estimate is
-    // within its own uncertainty and within 1e-6 relative of 27.3.
-    auto g = [](double u) { return 0.5 * (1.0 - std::pow(u / 27.3, 3)); };
-    std::vector<DampingSample> samples = {{20.0, g(20.0)}, {34.0, g(34.0)}};
-    DampingCrossing c = find_zero_damping(samples);
-    int evaluations = 0;
-    while (c.status == CrossingStatus::found && c.speed_high - c.speed_low > 1e-4 * c.speed &&
-           evaluations < 50) {
-        const double u = propose_next_speed(c, 0.1);
-        REQUIRE(u > c.speed_low);
-        REQUIRE(u < c.speed_high);
-        samples.push_back({u, g(u)});
-        c = find_zero_damping(samples);
-        ++evaluations;
-    }
-    INFO("evaluations " << evaluations);
-    REQUIRE(c.status == CrossingStatus::found);
-    CHECK(evaluations <= 10);
-    CHECK(std::abs(c.speed - 27.3) <= c.uncertainty);
-    CHECK(c.speed == Approx(27.3).epsilon(1e-6));
-    // Bisection is the safeguard 0.5 limit.
-    const DampingCrossing wide =
-        find_zero_damping(std::vector<DampingSample>{{20.0, 1.0}, {34.0, -0.01}});
-    CHECK(propose_next_speed(wide, 0.5) == Approx(27.0));
-    CHECK(propose_next_speed(wide, 0.1) == Approx(34.0 - 1.4));
-    CHECK(std::isnan(propose_next_speed(wide, 0.0)));
-    CHECK(std::isnan(propose_next_speed(wide, 0.6)));
+TEST_CASE("significant bandwidth: the highest significant peak of the Welch periodogram",
+          "[signal]") {
+    // Two decaying modes at 2.3 and 7.1 Hz, 30 dB: the answer is the 7.1 Hz bin, within one bin
+    // width 1 / (4096 dt) = 0.244 Hz. White noise alone has no significant peak (a bin above 30
+    // x the median has probability <= 2^-30).
+    const std::vector<double> y =
+        synth(k_dt, k_n, 0.5, {{2.3, 0.1, 1.0, 0.3}, {7.1, 0.2, 0.3, 1.0}}, 30.0, 5);
+    CHECK(std::abs(significant_bandwidth(y, k_dt) - 7.1) <= 1.0 / (4096 * k_dt));
+    std::vector<double> noise(k_n, 0.0);
+    add_white_noise(noise, 1.0, 7);
+    CHECK(significant_bandwidth(noise, k_dt) == 0.0);
+    // A short record (one segment of 2^k >= n samples): bin width 1 / (128 dt) = 7.8 Hz.
+    const std::vector<double> short_y = synth(k_dt, 100, 0.0, {{40.0, 0.0, 1.0, 0.0}}, 40.0, 3);
+    CHECK(std::abs(significant_bandwidth(short_y, k_dt) - 40.0) <= 1.0 / (128 * k_dt));
 }
