@@ -32,3 +32,22 @@ set_tests_properties(jobs_scripts PROPERTIES LABELS jobs TIMEOUT 120)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/include_rules.sh)
   add_test(NAME include_rules COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/include_rules.sh ${PROJECT_SOURCE_DIR})
 endif()
+# The layer include roots of src/CMakeLists.txt: an upward include does not compile (the
+# compiler's message names the header it cannot find).
+foreach(probe model_includes_io:model:wakesweep/io/config.hpp
+              study_includes_io:model,study:wakesweep/io/study_config.hpp)
+  string(REPLACE ":" ";" parts ${probe})
+  list(GET parts 0 file)
+  list(GET parts 1 layers)
+  list(GET parts 2 header)
+  string(REPLACE "," ";" layers ${layers})
+  set(flags)
+  foreach(layer ${layers})
+    list(APPEND flags -I${PROJECT_BINARY_DIR}/layers/${layer})
+  endforeach()
+  add_test(NAME layers/${file}
+           COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only ${flags}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/layers/${file}.cpp)
+  set_tests_properties(layers/${file} PROPERTIES LABELS layers
+                       PASS_REGULAR_EXPRESSION "${header}: No such file")
+endforeach()

@@ -15,15 +15,7 @@
 #include <stdexcept>
 #include <system_error>
 
-#ifndef WAKESWEEP_VERSION
-#define WAKESWEEP_VERSION "unknown"
-#endif
-
 namespace wakesweep::io {
-
-std::string library_version() {
-    return WAKESWEEP_VERSION;
-}
 
 namespace {
 

@@ -37,6 +37,10 @@ std::string quoted(const std::string& arg) {
 }
 } // namespace
 
+std::string library_version() {
+    return WAKESWEEP_VERSION;
+}
+
 std::string program_version() {
     return WAKESWEEP_VERSION;
 }

@@ -4,6 +4,7 @@
 
 #include "wakesweep/io/case_writer.hpp"
 #include "wakesweep/io/config.hpp"
+#include "wakesweep/io/provenance.hpp"
 #include "wakesweep/study/case_id.hpp"
 #include "wakesweep/study/cost.hpp"
 #include "wakesweep/study/doe.hpp"
@@ -716,32 +717,9 @@ study::FlutterSettings read_flutter(const Entry& block, const std::string& file)
 // flutter.max_alpha_deg.
 void prepare_flutter_point(model::CaseSpec& spec, const study::FlutterSettings& flutter,
                            const std::string& file, const Entry& block, const std::string& where) {
-    if (spec.motion.type != model::MotionType::aeroelastic)
-        fail(file, block.key.Mark(),
-             fmt::format("a flutter search needs an aeroelastic case{}, got motion.type "
-                         "prescribed",
-                         where),
-             "base with motion.type: aeroelastic");
-    if (!spec.section.equilibrium.alpha_deg) spec.section.equilibrium.alpha_deg = 0.0;
-    const model::InitialSpec& i = spec.motion.initial;
-    const model::EquilibriumSpec& e = spec.section.equilibrium;
-    const bool at_rest = i.alpha_deg == *e.alpha_deg && i.Hz == e.Hz.value_or(i.Hz) &&
-                         i.Hx == e.Hx.value_or(i.Hx) && i.Hx_dot == 0.0 && i.Hz_dot == 0.0 &&
-                         i.alpha_dot_deg == 0.0 && i.Gamma_b == 0.0 && spec.flow.beta_deg == 0.0;
-    if (at_rest)
-        fail(file, block.key.Mark(),
-             fmt::format("the flutter search's case{} starts at rest at its equilibrium "
-                         "(alpha_e = {} deg), so its response has nothing to decay from",
-                         where, *e.alpha_deg),
-             "a small perturbation in base.motion.initial, e.g. alpha_deg: 0.5");
-    if (std::abs(i.alpha_deg - *e.alpha_deg) >= flutter.max_alpha_deg)
-        fail(file, block.key.Mark(),
-             fmt::format("the flutter search's case{} starts {} deg from alpha_e, at or beyond "
-                         "flutter.max_alpha_deg = {} deg",
-                         where, std::abs(i.alpha_deg - *e.alpha_deg), flutter.max_alpha_deg),
-             "a small initial perturbation (or a larger flutter.max_alpha_deg)");
-    spec.solver.divergence.max_alpha_deg =
-        std::min(spec.solver.divergence.max_alpha_deg, flutter.max_alpha_deg);
+    if (const std::optional<study::PointProblem> problem =
+            study::prepare_flutter_point(spec, flutter, where))
+        fail(file, block.key.Mark(), problem->message, problem->expected);
 }
 
 // The `limits:` block (StudyLimits).

@@ -115,6 +115,25 @@ std::optional<double> onset_estimate(const std::vector<FlutterSample>& samples, 
     return std::nullopt;
 }
 
+// The frequency at the onset estimate r.speed: linear in speed between the bracket's ends when
+// both oscillate, the one that does otherwise; 0 for divergence.
+void onset_frequency(const FlutterSample& low, const FlutterSample& high, FlutterBoundary& r) {
+    if (r.kind == OnsetKind::divergence) {
+        r.frequency_hz = 0.0;
+        return;
+    }
+    const bool fl = std::isfinite(low.frequency_hz) && low.frequency_hz > 0.0;
+    const bool fh = std::isfinite(high.frequency_hz) && high.frequency_hz > 0.0;
+    if (fl && fh) {
+        const double w = (r.speed - low.speed) / (high.speed - low.speed);
+        r.frequency_hz = (1.0 - w) * low.frequency_hz + w * high.frequency_hz;
+        r.frequency_uncertainty = std::max(std::abs(r.frequency_hz - low.frequency_hz),
+                                           std::abs(high.frequency_hz - r.frequency_hz));
+    } else if (fh || fl) {
+        r.frequency_hz = fh ? high.frequency_hz : low.frequency_hz;
+    }
+}
+
 } // namespace
 
 FlutterPointSearch::FlutterPointSearch(const FlutterSettings& settings) : m_settings(settings) {
@@ -183,20 +202,7 @@ void FlutterPointSearch::update() {
     e = std::clamp(e, low.speed, high.speed);
     r.speed = e;
     r.uncertainty = std::max(e - low.speed, high.speed - e);
-    if (r.kind == OnsetKind::divergence) {
-        r.frequency_hz = 0.0;
-    } else {
-        const bool fl = std::isfinite(low.frequency_hz) && low.frequency_hz > 0.0;
-        const bool fh = std::isfinite(high.frequency_hz) && high.frequency_hz > 0.0;
-        if (fl && fh) {
-            const double w = (e - low.speed) / width;
-            r.frequency_hz = (1.0 - w) * low.frequency_hz + w * high.frequency_hz;
-            r.frequency_uncertainty = std::max(std::abs(r.frequency_hz - low.frequency_hz),
-                                               std::abs(high.frequency_hz - r.frequency_hz));
-        } else if (fh || fl) {
-            r.frequency_hz = fh ? high.frequency_hz : low.frequency_hz;
-        }
-    }
+    onset_frequency(low, high, r);
     const std::string bracket =
         fmt::format("{} between {:.6g} and {:.6g} m/s", to_string(r.kind), low.speed, high.speed);
     if (width <= set.tolerance * e) {

@@ -86,9 +86,6 @@ class CaseWriter final : public model::Observer {
     [[noreturn]] void failed(const std::exception& e);
 };
 
-// WAKESWEEP_VERSION of this library.
-std::string library_version();
-
 // What a study's resume needs to know about an existing case file.
 struct CaseFileInfo {
     bool ok = false;     // the file opens as HDF5 and carries a `status` attribute

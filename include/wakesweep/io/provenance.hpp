@@ -12,6 +12,8 @@ namespace wakesweep::io {
 // "0.1.0" (the project version) and the commit ("3a66768c1f2e", "-dirty" appended when
 // tracked files differed from it at build time; "unknown" outside a git checkout).
 std::string program_version();
+// WAKESWEEP_VERSION of this library (the `wakesweep_version` attribute of every file).
+std::string library_version();
 std::string git_commit();
 // What identifies the numerics of this build, stored as attribute `wakesweep_build` and
 // compared on resume: "0.1.0+3a66768c1f2e" (version alone when the commit is unknown).

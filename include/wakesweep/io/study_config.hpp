@@ -38,6 +38,7 @@
 #include "wakesweep/io/input_error.hpp"
 #include "wakesweep/model/case_spec.hpp"
 #include "wakesweep/study/flutter_search.hpp"
+#include "wakesweep/study/study.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -48,38 +49,10 @@
 
 namespace wakesweep::io {
 
-// Resource bounds checked for every case before anything runs (study key `limits:`, every
-// entry optional; `run`/`plan --ignore-limits` skips them): a typo such as `t_end: 1e6` stops
-// with its position instead of filling the node's memory.
-struct StudyLimits {
-    std::int64_t max_steps = 1'000'000; // limits.max_steps: t_end/dt of a case [-]
-    double max_case_memory_mb = 4096.0; // limits.max_case_memory_mb: study::expected_memory [MB]
-    std::size_t max_cases = 1'000'000;  // limits.max_cases: cases of the study (grid product) [-]
-};
-
-// One case of a study.
-struct StudyCase {
-    std::size_t index = 0;          // position in the sweep's expansion order [-]
-    model::CaseSpec spec;           // the resolved case
-    std::string id;                 // study::case_hash of its parameters: 16 hex digits
-    std::vector<std::string> swept; // canonical value text of each swept key (Study order)
-};
-
-struct Study {
-    std::string file;                    // path of the study file (for messages)
-    std::string name;                    // study.name; default: the file name without .yaml
-    std::uint64_t seed = 0;              // study.seed (default seed of lhs) [-]
-    std::string description;             // study.description
-    std::vector<std::string> swept_keys; // every swept key, in order of first appearance
-    std::vector<std::string> factors;    // one line per factor: "grid flow.u_inf: 26 values"
-    std::vector<StudyCase> cases;        // in expansion order (flutter: the boundary points)
-    std::optional<study::FlutterSettings> flutter; // the flutter: block, if any
-    StudyLimits limits;                            // the limits: block (or the defaults)
-    std::size_t case_count = 0;                    // cases of the study (also when streamed)
-    // The resolved study (DIR/study.resolved.yaml): a study file again, with the base case written
-    // out in full (every default filled in) and the sweep as given; it gives the same cases.
-    std::string resolved_yaml;
-};
+// The study types live in the study layer (study/study.hpp); io reads them from files.
+using study::Study;
+using study::StudyCase;
+using study::StudyLimits;
 
 // Evaluation `index` of an adaptive study (study/adaptive_study.hpp): the case `spec`, its id
 // the hash of its parameters and `swept` the canonical values of `keys` (the study's swept
@@ -98,7 +71,7 @@ struct StudyLoadOptions {
     // When set, each case is handed to it as it is resolved and `cases` stays empty: a plan of a
     // big study in bounded memory.
     // Its first argument is the study read so far (everything but `cases`).
-    std::function<void(const struct Study&, const StudyCase&)> on_case;
+    std::function<void(const Study&, const StudyCase&)> on_case;
 };
 
 // The same bounds for one case file (`wakesweep case`): throws InputError at the file's

@@ -8,9 +8,11 @@
 //   v_inf = (l u_inf / 4R) e^{i(alpha+beta)}, A = R^2 v_inf - i l R V_n / 2,
 //   B = i alpha_dot R^2 l^2 / 16, Gamma_b = Gamma_b0 - sum_j Gamma_j.
 // Kutta condition dw/dzeta(+R) = 0 (Eq. 20 in Kelvin-consistent form):
+// clang-format off
 //   pi l U_e + Gamma_b0 + sum_j Gamma_j kappa(zeta_j) = 0,
-//   kappa(zeta) = (R^2 - |zeta|^2) / |R - zeta|^2,  U_e = u_inf sin(alpha+beta) - V_n + alpha_dot
-//   l/4.
+//   kappa(zeta) = (R^2 - |zeta|^2) / |R - zeta|^2,
+//   U_e = u_inf sin(alpha+beta) - V_n + alpha_dot l/4.
+// clang-format on
 
 #include "wakesweep/model/conformal_map.hpp"
 #include "wakesweep/model/fmm.hpp"

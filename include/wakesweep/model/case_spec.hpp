@@ -3,6 +3,8 @@
 // docs/case-file.md); values are in the units the key names (deg where it says _deg, SI
 // otherwise). The model converts to radians itself. No YAML, HDF5 or printing here.
 
+#include "wakesweep/model/kernel_kind.hpp"
+
 #include <optional>
 #include <string>
 
@@ -13,10 +15,6 @@ enum class WakeModel { free, flat };
 // stage_kutta: Kutta condition at every Runge-Kutta stage, nascent strength varying inside the
 // step (default). fixed_position: the paper's scheme, strengths frozen inside a step.
 enum class SheddingScheme { stage_kutta, fixed_position };
-// Evaluation of the wake's Cauchy sums: direct (O(N^2) SIMD sum), reference (plain loop, for
-// tests), fmm (fast multipole method, error bounded by fmm_tolerance), automatic (YAML `auto`,
-// a C++ keyword: fmm above the measured crossover in N, direct below).
-enum class KernelKind { direct, reference, fmm, automatic };
 
 struct DampingSpec {
     double x = 0.0;     // structural damping ratio of lag [-]

@@ -10,11 +10,14 @@
 // it). A node has a centre c and the radius r of the disc around c holding its points.
 //
 // Expansions, scaled by the node radius so that every coefficient is bounded by sum |gamma|:
-//   multipole  sum_j g_j / (t - s_j) = sum_k m_k r^k / (t - c)^(k+1),  m_k = sum_j g_j
-//   ((s_j-c)/r)^k local      sum_l l_l ((t - c) / r)^l M2L (source node b, target node a, D = c_a -
-//   c_b)
+// clang-format off
+//   multipole  sum_j g_j / (t - s_j) = sum_k m_k r^k / (t - c)^(k+1),
+//              m_k = sum_j g_j ((s_j - c) / r)^k
+//   local      sum_l l_l ((t - c) / r)^l
+//   M2L        (source node b, target node a, D = c_a - c_b)
 //              l_l += (-r_a / D)^l / D  sum_k C(k+l, k) m_k (r_b / D)^k
 //   M2M, L2L   the binomial shifts of the same series (exact for the first p terms).
+// clang-format on
 // Dual-tree traversal (target node a against source node b): the pair is far when d = |D| >
 // r_a + r_b and rho = max(r_b / (d - r_a), r_a / (d - r_b)) <= FmmOptions::ratio; then a
 // p-term M2L errs by at most

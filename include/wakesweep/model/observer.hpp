@@ -26,8 +26,8 @@ struct HistorySample {
     double M = 0;                    // moment about the midchord, nose up positive [N]
     double lift = 0;                 // pressure force normal to the free stream [N/m]
     double drag = 0;                 // pressure force along the free stream [N/m]
-    double Fn_rk =
-        0; // Runge-Kutta-weighted mean of Fn over the step ending at `time` (NaN at 0) [N/m]
+    // Runge-Kutta-weighted mean of Fn over the step ending at `time` (NaN at 0) [N/m]
+    double Fn_rk = 0;
     double M_rk = 0;             // the same for M [N]
     std::int64_t n_vortices = 0; // wake vortices, nascent one included [-]
 };

@@ -17,7 +17,7 @@
 // fixed order (and a fixed SIMD lane split), so a case is bit-identical however it is
 // scheduled. This holds for the direct sum and for the FMM alike.
 
-#include "wakesweep/model/case_spec.hpp"
+#include "wakesweep/model/kernel_kind.hpp"
 
 #include <cstddef>
 
