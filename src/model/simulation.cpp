@@ -64,6 +64,7 @@ Simulation::Simulation(const CaseSpec& spec) : m_spec(spec) {
         m_delta = 0.1; // no free stream: nothing sets a travel, use the paper's value
     }
     m_zeta_star = cplx(m_flow.R * (1.0 + m_delta), 0.0);
+    m_kappa_star = kutta_kappa(m_zeta_star, m_flow.R);
 
     const double l = sec.chord, rho = spec.flow.rho;
     m_mass = (k_pi / 4.0) * l * l * rho / sec.sigma;
@@ -109,123 +110,223 @@ PlateKinematics Simulation::prescribed(double t) const {
     return k;
 }
 
+PlateKinematics Simulation::kinematics(double t, const SectionState& s) const {
+    if (!m_aeroelastic) return prescribed(t);
+    PlateKinematics k;
+    k.H = cplx(s.Hx, s.Hz), k.H_dot = cplx(s.Hx_dot, s.Hz_dot);
+    k.alpha = s.alpha, k.alpha_dot = s.alpha_dot;
+    return k;
+}
+
+double Simulation::kutta_strength(const PlateKinematics& k, double W) const {
+    return -(k_pi * m_flow.chord * kutta_Ue(m_flow, k) + m_flow.Gamma_b0 + W) / m_kappa_star;
+}
+
+// What the loads of one stage need besides the accelerations.
+struct Simulation::StageContext {
+    const WakeCoefficients* wc = nullptr;
+    double Gamma_n = 0;        // nascent strength at this stage
+    double kappa_rate_sum = 0; // sum_j Gamma_j d kappa(zeta_j)/dt over the convected vortices
+};
+
+Loads Simulation::stage_loads(const StageContext& c, const PlateKinematics& k,
+                              double& gamma_dot) const {
+    Loads L = closed_form_loads(m_flow, k, *c.wc);
+    gamma_dot = 0.0;
+    if (m_stage_kutta) {
+        // Rate of the Kutta condition: d/dt (pi l U_e + W) + kappa* dGamma*/dt = 0.
+        gamma_dot =
+            -(k_pi * m_flow.chord * kutta_Ue_rate(m_flow, k) + c.kappa_rate_sum) / m_kappa_star;
+        const std::size_t nf = m_n_free;
+        const Loads d = nascent_vortex_loads(m_flow, k, m_zeta_star, c.Gamma_n, gamma_dot,
+                                             m_eval.local_velocity(nf), m_eval.velocity(nf));
+        // A flat plate carries pressure normal to itself only: the increment's tau part
+        // (from the slip of a held vortex, O(Gamma_n)) is not a load on the plate.
+        L.Fn += d.Fn, L.M += d.M;
+    }
+    return L;
+}
+
+void Simulation::solve_accelerations(const StageContext& c, const SectionState& s,
+                                     PlateKinematics& kin) const {
+    // The loads are affine in the accelerations (added mass, and the nascent strength's
+    // rate): evaluate them at zero acceleration and at a unit normal acceleration and a unit
+    // pitch acceleration, then solve the free degrees of freedom's equations together.
+    const cplx nrm = plate_normal(kin.alpha), tau = plate_tau(kin.alpha);
+    double g0, g1, g2;
+    const Loads L0 = stage_loads(c, kin, g0);
+    PlateKinematics k1 = kin;
+    k1.H_ddot = nrm;
+    const Loads L1 = stage_loads(c, k1, g1);
+    PlateKinematics k2 = kin;
+    k2.alpha_ddot = 1.0;
+    const Loads L2 = stage_loads(c, k2, g2);
+    // Fn = L0.Fn + aF (Hx'' n_x + Hz'' n_z) + bF alpha'', the same for Ft and M
+    // (dV_n/dt = Hx'' n_x + Hz'' n_z - alpha_dot V_tau; the last part is in L0).
+    const double aF = L1.Fn - L0.Fn, bF = L2.Fn - L0.Fn;
+    const double aT = L1.Ft - L0.Ft, bT = L2.Ft - L0.Ft;
+    const double aM = L1.M - L0.M, bM = L2.M - L0.M;
+    const double nx = nrm.real(), nz = nrm.imag(), tx = tau.real(), tz = tau.imag();
+    // Spring deflections; nonlinear springs (describing_function.hpp) only when asked, so
+    // that linear springs give exactly the linear expressions.
+    const NonlinearSpec& nl = m_spec.section.nonlinear;
+    const double dz =
+        is_linear(nl.z) ? s.Hz - m_Hz_e : plunge_restoring(nl.z, s.Hz - m_Hz_e, m_flow.chord);
+    const double da =
+        is_linear(nl.alpha) ? s.alpha - m_alpha_e : pitch_restoring(nl.alpha, s.alpha - m_alpha_e);
+    // Unknowns (Hx'', Hz'', alpha''). The aerodynamic parts that depend on them move to the
+    // left-hand side; the paper's Eqs. 30-32 are these rows with the added mass and inertia
+    // written out (docs/model.md, "The typical section").
+    Eigen::Matrix3d A;
+    Eigen::Vector3d b;
+    // Eq. 30, x component: m Hx'' = Re(Fn n + Ft tau) - m omega_x^2 (Hx - Hx_e) - c_x Hx_dot
+    A.row(0) << m_mass - (nx * aF * nx + tx * aT * nx), -(nx * aF * nz + tx * aT * nz),
+        -(nx * bF + tx * bT);
+    b(0) = nx * L0.Fn + tx * L0.Ft - m_mass * m_wx * m_wx * (s.Hx - m_Hx_e) - m_cx * s.Hx_dot;
+    // Eq. 30, z component: m Hz'' = Im(Fn n + Ft tau) - k_z g(dz) - c_z Hz_dot
+    A.row(1) << -(nz * aF * nx + tz * aT * nx), m_mass - (nz * aF * nz + tz * aT * nz),
+        -(nz * bF + tz * bT);
+    b(1) = nz * L0.Fn + tz * L0.Ft - m_mass * m_wz * m_wz * dz - m_cz * s.Hz_dot;
+    // Eq. 32: J alpha'' = -M_H - k_alpha f(da) - c_alpha alpha_dot  (M_H counter-clockwise)
+    A.row(2) << aM * nx, aM * nz, m_inertia + bM;
+    b(2) = -L0.M - m_inertia * m_wa * m_wa * da - m_ca * s.alpha_dot;
+    // A locked coordinate's row and column drop out (the constrained equation, Eq. 31 form).
+    const auto& fr = m_spec.motion.free;
+    const bool is_free[3] = {fr.x, fr.z, fr.alpha};
+    int idx[3], nfree = 0;
+    for (int i = 0; i < 3; ++i)
+        if (is_free[i]) idx[nfree++] = i;
+    double acc[3] = {0, 0, 0};
+    if (nfree > 0) {
+        Eigen::MatrixXd Ar(nfree, nfree);
+        Eigen::VectorXd br(nfree);
+        for (int i = 0; i < nfree; ++i) {
+            br(i) = b(idx[i]);
+            for (int j = 0; j < nfree; ++j) Ar(i, j) = A(idx[i], idx[j]);
+        }
+        const Eigen::VectorXd q = Ar.partialPivLu().solve(br);
+        for (int i = 0; i < nfree; ++i) acc[idx[i]] = q(i);
+    }
+    kin.H_ddot = cplx(acc[0], acc[1]);
+    kin.alpha_ddot = acc[2];
+}
+
 StageResult Simulation::evaluate(double t, const SectionState& s, double* x, double* z,
                                  bool nascent_zero) {
     StageResult r;
-    PlateKinematics kin;
-    if (m_aeroelastic) {
-        kin.H = cplx(s.Hx, s.Hz);
-        kin.H_dot = cplx(s.Hx_dot, s.Hz_dot);
-        kin.alpha = s.alpha;
-        kin.alpha_dot = s.alpha_dot;
-    } else {
-        kin = prescribed(t);
-    }
+    PlateKinematics kin = kinematics(t, s);
     const ConformalMap map = kin.map(m_flow);
     const std::size_t nf = m_n_free, n = n_all();
     // The stage buffers hold the nascent vortex in slot nf, at its circle point.
     m_input.x = x, m_input.z = z, m_input.gamma = m_g.data();
     m_input.n = n, m_input.n_moving = nf;
-    const double kappa_star = kutta_kappa(m_zeta_star, m_flow.R);
     if (m_stage_kutta) {
         const cplx xs = map.to_physical(m_zeta_star);
         x[nf] = xs.real(), z[nf] = xs.imag();
     }
     const double W = m_eval.locate(m_flow, kin, m_input, nf);
     if (m_stage_kutta) {
-        // Kutta condition at this stage (Eq. 20, Kelvin-consistent): the nascent strength
-        // follows the state inside the step. It starts each step from zero, which the Kutta
-        // condition of the previous step's end already gives (set exactly, not to round-off,
-        // because the vortex released then sits on the same circle point).
-        r.Gamma_n =
-            nascent_zero
-                ? 0.0
-                : -(k_pi * m_flow.chord * kutta_Ue(m_flow, kin) + m_flow.Gamma_b0 + W) / kappa_star;
+        // Kutta condition at this stage: the nascent strength follows the state inside the
+        // step. It starts each step from zero, which the Kutta condition of the previous
+        // step's end already gives (set exactly, not to round-off, because the vortex released
+        // then sits on the same circle point).
+        r.Gamma_n = nascent_zero ? 0.0 : kutta_strength(kin, W);
         m_g[nf] = r.Gamma_n;
     }
     m_eval.finish(m_flow, kin, m_input);
     const WakeCoefficients& wc = m_eval.coefficients();
     r.Gamma_b = wc.Gamma_b;
 
+    StageContext c;
+    c.wc = &wc;
+    c.Gamma_n = r.Gamma_n;
     // Rate of the Kutta sum over the convected vortices (independent of accelerations).
-    double kappa_rate_sum = 0.0;
     if (m_stage_kutta)
         for (std::size_t j = 0; j < nf; ++j)
-            kappa_rate_sum +=
+            c.kappa_rate_sum +=
                 m_g[j] * kutta_kappa_rate(m_eval.zeta(j), m_eval.zeta_rate(j), m_flow.R);
 
-    // Loads for given accelerations: affine in (dV_n/dt, alpha_ddot).
-    auto loads_for = [&](const PlateKinematics& k, double& gamma_dot) {
-        Loads L = closed_form_loads(m_flow, k, wc);
-        gamma_dot = 0.0;
-        if (m_stage_kutta) {
-            gamma_dot =
-                -(k_pi * m_flow.chord * kutta_Ue_rate(m_flow, k) + kappa_rate_sum) / kappa_star;
-            const Loads d = nascent_vortex_loads(m_flow, k, m_zeta_star, r.Gamma_n, gamma_dot,
-                                                 m_eval.local_velocity(nf), m_eval.velocity(nf));
-            // A flat plate carries pressure normal to itself only: the increment's tau part
-            // (from the slip of a held vortex, O(Gamma_n)) is not a load on the plate.
-            L.Fn += d.Fn, L.M += d.M;
-        }
-        return L;
-    };
-
-    if (m_aeroelastic) {
-        // The accelerations enter the loads (added mass, and the nascent strength's rate):
-        // solve the free degrees of freedom's equations of motion together (Eqs. 30-32).
-        const cplx nrm = plate_normal(kin.alpha), tau = plate_tau(kin.alpha);
-        double g0, g1, g2;
-        const Loads L0 = loads_for(kin, g0);
-        PlateKinematics k1 = kin;
-        k1.H_ddot = nrm;
-        const Loads L1 = loads_for(k1, g1);
-        PlateKinematics k2 = kin;
-        k2.alpha_ddot = 1.0;
-        const Loads L2 = loads_for(k2, g2);
-        // dV_n/dt = Hx'' n_x + Hz'' n_z - alpha_dot V_tau; the last part is in L0.
-        const double aF = L1.Fn - L0.Fn, bF = L2.Fn - L0.Fn;
-        const double aT = L1.Ft - L0.Ft, bT = L2.Ft - L0.Ft;
-        const double aM = L1.M - L0.M, bM = L2.M - L0.M;
-        const double nx = nrm.real(), nz = nrm.imag(), tx = tau.real(), tz = tau.imag();
-        Eigen::Matrix3d A;
-        Eigen::Vector3d b;
-        A << m_mass - (nx * aF * nx + tx * aT * nx), -(nx * aF * nz + tx * aT * nz),
-            -(nx * bF + tx * bT), -(nz * aF * nx + tz * aT * nx),
-            m_mass - (nz * aF * nz + tz * aT * nz), -(nz * bF + tz * bT), aM * nx, aM * nz,
-            m_inertia + bM;
-        // Spring deflections; nonlinear springs (describing_function.hpp) only when asked, so
-        // that linear springs give exactly the linear expressions.
-        const NonlinearSpec& nl = m_spec.section.nonlinear;
-        const double dz =
-            is_linear(nl.z) ? s.Hz - m_Hz_e : plunge_restoring(nl.z, s.Hz - m_Hz_e, m_flow.chord);
-        const double da = is_linear(nl.alpha) ? s.alpha - m_alpha_e
-                                              : pitch_restoring(nl.alpha, s.alpha - m_alpha_e);
-        b << nx * L0.Fn + tx * L0.Ft - m_mass * m_wx * m_wx * (s.Hx - m_Hx_e) - m_cx * s.Hx_dot,
-            nz * L0.Fn + tz * L0.Ft - m_mass * m_wz * m_wz * dz - m_cz * s.Hz_dot,
-            -L0.M - m_inertia * m_wa * m_wa * da - m_ca * s.alpha_dot;
-        const auto& fr = m_spec.motion.free;
-        const bool is_free[3] = {fr.x, fr.z, fr.alpha};
-        int idx[3], nfree = 0;
-        for (int i = 0; i < 3; ++i)
-            if (is_free[i]) idx[nfree++] = i;
-        double acc[3] = {0, 0, 0};
-        if (nfree > 0) {
-            Eigen::MatrixXd Ar(nfree, nfree);
-            Eigen::VectorXd br(nfree);
-            for (int i = 0; i < nfree; ++i) {
-                br(i) = b(idx[i]);
-                for (int j = 0; j < nfree; ++j) Ar(i, j) = A(idx[i], idx[j]);
-            }
-            const Eigen::VectorXd q = Ar.partialPivLu().solve(br);
-            for (int i = 0; i < nfree; ++i) acc[idx[i]] = q(i);
-        }
-        kin.H_ddot = cplx(acc[0], acc[1]);
-        kin.alpha_ddot = acc[2];
-    }
+    if (m_aeroelastic) solve_accelerations(c, s, kin);
     r.kin = kin;
-    r.loads = loads_for(kin, r.Gamma_n_dot);
+    r.loads = stage_loads(c, kin, r.Gamma_n_dot);
     r.loads.leading_edge_suction = closed_form_loads(m_flow, kin, wc).leading_edge_suction;
     return r;
+}
+
+void Simulation::shed(double t, const SectionState& s) {
+    const PlateKinematics k = kinematics(t, s);
+    const ConformalMap map = k.map(m_flow);
+    m_input.x = m_x.data(), m_input.z = m_z.data(), m_input.gamma = m_g.data();
+    m_input.n = m_n_free, m_input.n_moving = m_n_free;
+    const double W = m_eval.locate(m_flow, k, m_input, m_n_free);
+    const cplx xs = map.to_physical(m_zeta_star);
+    m_x[m_n_free] = xs.real(), m_z[m_n_free] = xs.imag();
+    m_g[m_n_free] = kutta_strength(k, W);
+    ++m_n_free;
+}
+
+namespace {
+
+SectionState derivative(const StageResult& r) {
+    SectionState d;
+    d.Hx = r.kin.H_dot.real(), d.Hz = r.kin.H_dot.imag(), d.alpha = r.kin.alpha_dot;
+    d.Hx_dot = r.kin.H_ddot.real(), d.Hz_dot = r.kin.H_ddot.imag(), d.alpha_dot = r.kin.alpha_ddot;
+    return d;
+}
+
+SectionState axpy(const SectionState& a, double h, const SectionState& d) {
+    SectionState o;
+    o.Hx = a.Hx + h * d.Hx, o.Hz = a.Hz + h * d.Hz, o.alpha = a.alpha + h * d.alpha;
+    o.Hx_dot = a.Hx_dot + h * d.Hx_dot, o.Hz_dot = a.Hz_dot + h * d.Hz_dot;
+    o.alpha_dot = a.alpha_dot + h * d.alpha_dot;
+    return o;
+}
+
+} // namespace
+
+Simulation::StepLoads Simulation::rk4_step(double t, SectionState& s, const StageResult& r1) {
+    const double dt = m_dt;
+    const std::size_t nf = m_n_free;
+    std::copy_n(m_x.begin(), nf, m_x0.begin());
+    std::copy_n(m_z.begin(), nf, m_z0.begin());
+    const SectionState s0 = s;
+    SectionState acc = derivative(r1);
+    for (std::size_t j = 0; j < nf; ++j) {
+        const cplx u = m_eval.velocity(j);
+        m_ax[j] = u.real(), m_az[j] = u.imag();
+        m_xs[j] = m_x0[j] + 0.5 * dt * u.real(), m_zs[j] = m_z0[j] + 0.5 * dt * u.imag();
+    }
+    StepLoads after;
+    auto add_loads = [&after](double w, const Loads& L) {
+        after.Fn += w * L.Fn, after.Ft += w * L.Ft, after.M += w * L.M;
+        after.leading_edge_suction += w * L.leading_edge_suction;
+    };
+    add_loads(1.0 / 6.0, r1.loads);
+    SectionState ss = axpy(s0, 0.5 * dt, derivative(r1));
+    const double stage_t[3] = {t + 0.5 * dt, t + 0.5 * dt, t + dt};
+    const double stage_w[3] = {2.0, 2.0, 1.0};
+    const double next_h[3] = {0.5 * dt, dt, 0.0};
+    for (int k = 0; k < 3; ++k) {
+        const StageResult rk = evaluate(stage_t[k], ss, m_xs.data(), m_zs.data(), false);
+        const SectionState dk = derivative(rk);
+        add_loads(stage_w[k] / 6.0, rk.loads);
+        acc = axpy(acc, stage_w[k], dk);
+        for (std::size_t j = 0; j < nf; ++j) {
+            const cplx u = m_eval.velocity(j);
+            m_ax[j] += stage_w[k] * u.real(), m_az[j] += stage_w[k] * u.imag();
+            if (k < 2)
+                m_xs[j] = m_x0[j] + next_h[k] * u.real(), m_zs[j] = m_z0[j] + next_h[k] * u.imag();
+        }
+        if (k < 2) ss = axpy(s0, next_h[k], dk);
+    }
+    for (std::size_t j = 0; j < nf; ++j) {
+        m_x[j] = m_x0[j] + dt / 6.0 * m_ax[j];
+        m_z[j] = m_z0[j] + dt / 6.0 * m_az[j];
+    }
+    s = axpy(s0, dt / 6.0, acc);
+    if (!m_aeroelastic) s = SectionState{};
+    after.valid = true;
+    return after;
 }
 
 HistorySample Simulation::sample(double t, const StageResult& r, const StepLoads& before,
@@ -269,47 +370,11 @@ CaseOutcome Simulation::run(Observer& observer, const std::atomic<bool>* stop) {
     s.alpha_dot = fr.alpha ? ini.alpha_dot_deg * k_deg : 0.0;
     m_n_free = 0;
     const double dt = m_dt;
-    const double kappa_star = kutta_kappa(m_zeta_star, m_flow.R);
     const int hist_every = std::max(1, m_spec.output.history_every);
     const int wake_every = m_spec.output.wake_every;
     const double max_alpha = m_spec.solver.divergence.max_alpha_deg * k_deg;
     const double max_H = m_spec.solver.divergence.max_H;
     StepLoads before; // the step that ended at the current time
-
-    auto kin_of = [&](double t, const SectionState& st) {
-        if (!m_aeroelastic) return prescribed(t);
-        PlateKinematics k;
-        k.H = cplx(st.Hx, st.Hz), k.H_dot = cplx(st.Hx_dot, st.Hz_dot);
-        k.alpha = st.alpha, k.alpha_dot = st.alpha_dot;
-        return k;
-    };
-    // A vortex at zeta* with the strength the Kutta condition gives in state (t, st).
-    auto shed = [&](double t, const SectionState& st) {
-        const PlateKinematics k = kin_of(t, st);
-        const ConformalMap map = k.map(m_flow);
-        m_input.x = m_x.data(), m_input.z = m_z.data(), m_input.gamma = m_g.data();
-        m_input.n = m_n_free, m_input.n_moving = m_n_free;
-        const double W = m_eval.locate(m_flow, k, m_input, m_n_free);
-        const cplx xs = map.to_physical(m_zeta_star);
-        m_x[m_n_free] = xs.real(), m_z[m_n_free] = xs.imag();
-        m_g[m_n_free] =
-            -(k_pi * m_flow.chord * kutta_Ue(m_flow, k) + m_flow.Gamma_b0 + W) / kappa_star;
-        ++m_n_free;
-    };
-    auto derivative = [&](const StageResult& r) {
-        SectionState d;
-        d.Hx = r.kin.H_dot.real(), d.Hz = r.kin.H_dot.imag(), d.alpha = r.kin.alpha_dot;
-        d.Hx_dot = r.kin.H_ddot.real(), d.Hz_dot = r.kin.H_ddot.imag(),
-        d.alpha_dot = r.kin.alpha_ddot;
-        return d;
-    };
-    auto axpy = [](const SectionState& a, double h, const SectionState& d) {
-        SectionState o;
-        o.Hx = a.Hx + h * d.Hx, o.Hz = a.Hz + h * d.Hz, o.alpha = a.alpha + h * d.alpha;
-        o.Hx_dot = a.Hx_dot + h * d.Hx_dot, o.Hz_dot = a.Hz_dot + h * d.Hz_dot;
-        o.alpha_dot = a.alpha_dot + h * d.alpha_dot;
-        return o;
-    };
 
     for (std::int64_t step = 0; step <= m_steps; ++step) {
         const double t = static_cast<double>(step) * dt;
@@ -355,54 +420,13 @@ CaseOutcome Simulation::run(Observer& observer, const std::atomic<bool>* stop) {
             break;
         }
 
-        // Classical fourth-order Runge-Kutta of wake and structure together.
-        const std::size_t nf = m_n_free;
-        std::copy_n(m_x.begin(), nf, m_x0.begin());
-        std::copy_n(m_z.begin(), nf, m_z0.begin());
-        const SectionState s0 = s;
-        SectionState acc = derivative(r1);
-        for (std::size_t j = 0; j < nf; ++j) {
-            const cplx u = m_eval.velocity(j);
-            m_ax[j] = u.real(), m_az[j] = u.imag();
-            m_xs[j] = m_x0[j] + 0.5 * dt * u.real(), m_zs[j] = m_z0[j] + 0.5 * dt * u.imag();
-        }
-        StepLoads after;
-        auto add_loads = [&after](double w, const Loads& L) {
-            after.Fn += w * L.Fn, after.Ft += w * L.Ft, after.M += w * L.M;
-            after.leading_edge_suction += w * L.leading_edge_suction;
-        };
-        add_loads(1.0 / 6.0, r1.loads);
-        SectionState ss = axpy(s0, 0.5 * dt, derivative(r1));
-        const double stage_t[3] = {t + 0.5 * dt, t + 0.5 * dt, t + dt};
-        const double stage_w[3] = {2.0, 2.0, 1.0};
-        const double next_h[3] = {0.5 * dt, dt, 0.0};
-        for (int k = 0; k < 3; ++k) {
-            const StageResult rk = evaluate(stage_t[k], ss, m_xs.data(), m_zs.data(), false);
-            const SectionState dk = derivative(rk);
-            add_loads(stage_w[k] / 6.0, rk.loads);
-            acc = axpy(acc, stage_w[k], dk);
-            for (std::size_t j = 0; j < nf; ++j) {
-                const cplx u = m_eval.velocity(j);
-                m_ax[j] += stage_w[k] * u.real(), m_az[j] += stage_w[k] * u.imag();
-                if (k < 2)
-                    m_xs[j] = m_x0[j] + next_h[k] * u.real(),
-                    m_zs[j] = m_z0[j] + next_h[k] * u.imag();
-            }
-            if (k < 2) ss = axpy(s0, next_h[k], dk);
-        }
-        for (std::size_t j = 0; j < nf; ++j) {
-            m_x[j] = m_x0[j] + dt / 6.0 * m_ax[j];
-            m_z[j] = m_z0[j] + dt / 6.0 * m_az[j];
-        }
-        s = axpy(s0, dt / 6.0, acc);
-        if (!m_aeroelastic) s = SectionState{};
-        after.valid = true;
+        const StepLoads after = rk4_step(t, s, r1);
         if (record) observer.history(sample(t, r1, before, after));
         before = after;
         if (m_stage_kutta) shed(t + dt, s); // release the nascent vortex with its final strength
         if (m_spec.solver.far_wake.distance > 0.0) {
             // Far wake (far_wake.hpp): amalgamate the vortices beyond the distance.
-            const PlateKinematics k = kin_of(t + dt, s);
+            const PlateKinematics k = kinematics(t + dt, s);
             const cplx te = k.map(m_flow).to_physical(cplx(m_flow.R, 0.0));
             m_n_free = amalgamate_far_wake(m_x.data(), m_z.data(), m_g.data(), m_n_free, te,
                                            std::polar(1.0, m_flow.beta), m_flow.chord,

@@ -45,14 +45,33 @@ class Simulation {
     double inertia() const { return m_inertia; }
 
   private:
+    PlateKinematics prescribed(double t) const; // motion.type prescribed
+    // Kinematics of the plate in state (t, s): the section's state, or the prescribed motion
+    // (accelerations zero for the section; solve_accelerations sets them).
+    PlateKinematics kinematics(double t, const SectionState& s) const;
+    // Strength of the nascent vortex from the Kutta condition (Eq. 20, Kelvin-consistent):
+    //   Gamma* = -(pi l U_e + Gamma_b0 + W) / kappa*,  W = sum_j Gamma_j kappa(zeta_j).
+    double kutta_strength(const PlateKinematics& k, double W) const;
     StageResult evaluate(double t, const SectionState& s, double* x, double* z, bool nascent_zero);
-    PlateKinematics prescribed(double t) const;
-    void accelerations(const SectionState& s, PlateKinematics& kin, StageResult& r);
+    // The loads of a stage for given accelerations (affine in dV_n/dt and alpha_ddot), with
+    // the nascent vortex's rate of growth; gamma_dot receives that rate.
+    struct StageContext;
+    Loads stage_loads(const StageContext& c, const PlateKinematics& k, double& gamma_dot) const;
+    // Solves the equations of motion (Eqs. 30-32 in implicit form) of the free degrees of
+    // freedom for the accelerations; writes them into kin.
+    void solve_accelerations(const StageContext& c, const SectionState& s,
+                             PlateKinematics& kin) const;
     // Runge-Kutta-weighted mean of the stage loads over one step.
     struct StepLoads {
         double Fn = 0, Ft = 0, M = 0, leading_edge_suction = 0;
         bool valid = false;
     };
+    // One classical fourth-order Runge-Kutta step of wake and structure together from
+    // (t, s), whose first stage r1 is evaluated already; advances m_x, m_z and s, returns the
+    // step's weighted loads.
+    StepLoads rk4_step(double t, SectionState& s, const StageResult& r1);
+    // Releases a vortex at zeta* with the strength the Kutta condition gives in (t, s).
+    void shed(double t, const SectionState& s);
     // The sample at the state of time t: kinematics and circulation of that state; loads the
     // mean of the Runge-Kutta-weighted loads of the steps before and after t (one of them at
     // the ends of the run), see docs/numerics.md.
@@ -67,6 +86,7 @@ class Simulation {
     double m_dt = 0, m_delta = 0;
     std::int64_t m_steps = 0;
     cplx m_zeta_star;
+    double m_kappa_star = 0; // kappa(zeta*) of the Kutta condition
     // Section parameters (SI, radians).
     double m_mass = 0, m_inertia = 0, m_wx = 0, m_wz = 0, m_wa = 0;
     double m_cx = 0, m_cz = 0, m_ca = 0; // viscous damping coefficients
