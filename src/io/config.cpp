@@ -48,6 +48,8 @@ constexpr std::array<std::string_view, 2> k_wake_names{"free", "flat"};
 constexpr std::array<std::string_view, 2> k_shedding_names{"stage_kutta", "fixed_position"};
 // KernelKind::automatic is spelt `auto` (a C++ keyword).
 constexpr std::array<std::string_view, 4> k_kernel_names{"direct", "reference", "fmm", "auto"};
+constexpr std::array<std::string_view, 4> k_gust_names{"none", "sharp_edged", "one_minus_cosine",
+                                                      "harmonic"};
 // motion.free entries, in canonical order.
 constexpr std::array<std::string_view, 3> k_dof_names{"x", "z", "alpha"};
 
@@ -121,6 +123,12 @@ void visit_schema(CaseSpec& c, V& v) {
     v.integer("solver.threads", n.threads, 0);
     v.real("solver.far_wake.distance", n.far_wake.distance, k_non_negative);
     v.real("solver.far_wake.spacing", n.far_wake.spacing, k_positive);
+
+    model::GustSpec& g = c.gust;
+    v.choice("gust.type", g.type, k_gust_names);
+    v.real("gust.amplitude", g.amplitude, k_any);
+    v.real("gust.length", g.length, k_positive);
+    v.real("gust.front", g.front, k_any);
 
     v.integer("output.history_every", c.output.history_every, 1);
     v.integer("output.wake_every", c.output.wake_every, 0);
@@ -698,6 +706,10 @@ Parameters flatten(const model::CaseSpec& spec) {
     CaseSpec copy = spec; // the schema visits mutable storage; writing only reads it
     Flattener flattener{out};
     visit_schema(copy, flattener);
+    // No gust (type none, the default) is the case as it was before the gust keys existed:
+    // they stay out of parameters, canonical YAML and case id (outputs bit-identical).
+    if (spec.gust.type == model::GustType::none)
+        std::erase_if(out, [](const auto& kv) { return kv.first.rfind("gust.", 0) == 0; });
     return out;
 }
 

@@ -1,5 +1,7 @@
 #include "wakesweep/model/aerodynamics.hpp"
 
+#include "wakesweep/model/gust.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -204,6 +206,13 @@ void WakeEvaluator::finish(const FlowParams& flow, const PlateKinematics& kin, c
         m_lx[j] = u.real(), m_lz[j] = u.imag();
     }
     if (in.vortex_core > 0.0) core_correction(in, t0);
+    if (in.gust != nullptr)
+        for (std::size_t j = t0; j < n; ++j) {
+            const cplx xp =
+                j < nm ? cplx(in.x[j], in.z[j]) : map.to_physical(cplx(m_zr[j], m_zi[j]));
+            const cplx ug = in.gust->velocity(xp, in.time);
+            m_lx[j] += ug.real(), m_lz[j] += ug.imag();
+        }
     for (std::size_t j = 0; j < n; ++j) {
         const cplx z(m_zr[j], m_zi[j]);
         cplx xd;

@@ -92,6 +92,8 @@ Simulation::Simulation(const CaseSpec& spec) : m_spec(spec) {
     m_input.kernel.kind = spec.solver.kernel;
     m_input.kernel.fmm_tolerance = spec.solver.fmm_tolerance;
     m_input.fixed_zeta = &m_zeta_star;
+    m_gust = GustField(spec.gust, m_flow.u_inf, m_flow.beta, cplx(ini.Hx, ini.Hz));
+    if (m_gust.active()) m_input.gust = &m_gust;
 }
 
 PlateKinematics Simulation::prescribed(double t) const {
@@ -118,7 +120,11 @@ PlateKinematics Simulation::kinematics(double t, const SectionState& s) const {
     return k;
 }
 
-double Simulation::kutta_strength(const PlateKinematics& k, double W) const {
+double Simulation::kutta_strength(const PlateKinematics& k, double W,
+                                  const GustPlateTerms& g) const {
+    if (g.active)
+        return -(k_pi * m_flow.chord * kutta_Ue(m_flow, k) + m_flow.Gamma_b0 + W + g.kutta) /
+               m_kappa_star;
     return -(k_pi * m_flow.chord * kutta_Ue(m_flow, k) + m_flow.Gamma_b0 + W) / m_kappa_star;
 }
 
@@ -127,6 +133,8 @@ struct Simulation::StageContext {
     const WakeCoefficients* wc = nullptr;
     double Gamma_n = 0;        // nascent strength at this stage
     double kappa_rate_sum = 0; // sum_j Gamma_j d kappa(zeta_j)/dt over the convected vortices
+    GustPlateTerms gust;       // the gust's wash on the plate (inactive without a gust)
+    GustLoads gust_loads;      // and its load increments (acceleration independent)
 };
 
 Loads Simulation::stage_loads(const StageContext& c, const PlateKinematics& k,
@@ -135,14 +143,26 @@ Loads Simulation::stage_loads(const StageContext& c, const PlateKinematics& k,
     gamma_dot = 0.0;
     if (m_stage_kutta) {
         // Rate of the Kutta condition: d/dt (pi l U_e + W) + kappa* dGamma*/dt = 0.
-        gamma_dot =
-            -(k_pi * m_flow.chord * kutta_Ue_rate(m_flow, k) + c.kappa_rate_sum) / m_kappa_star;
+        gamma_dot = c.gust.active
+                        ? -(k_pi * m_flow.chord * kutta_Ue_rate(m_flow, k) + c.kappa_rate_sum +
+                            c.gust.kutta_rate) /
+                              m_kappa_star
+                        : -(k_pi * m_flow.chord * kutta_Ue_rate(m_flow, k) + c.kappa_rate_sum) /
+                              m_kappa_star;
         const std::size_t nf = m_n_free;
         const Loads d = nascent_vortex_loads(m_flow, k, m_zeta_star, c.Gamma_n, gamma_dot,
                                              m_eval.local_velocity(nf), m_eval.velocity(nf));
         // A flat plate carries pressure normal to itself only: the increment's tau part
         // (from the slip of a held vortex, O(Gamma_n)) is not a load on the plate.
         L.Fn += d.Fn, L.M += d.M;
+    }
+    if (c.gust.active) {
+        L.Fn += c.gust_loads.Fn, L.M += c.gust_loads.M;
+        // Trailing-edge suction of the whole flow: dw/dzeta(+R) with the gust's -i G / (2 pi R).
+        const cplx te = c.wc->dw_te - cplx(0.0, c.gust.kutta / (2.0 * k_pi * m_flow.R));
+        L.trailing_edge_suction =
+            m_flow.rho * k_pi * m_flow.R * m_flow.R * std::norm(te) / m_flow.chord;
+        L.Ft = -L.trailing_edge_suction;
     }
     return L;
 }
@@ -224,21 +244,27 @@ StageResult Simulation::evaluate(double t, const SectionState& s, double* x, dou
         const cplx xs = map.to_physical(m_zeta_star);
         x[nf] = xs.real(), z[nf] = xs.imag();
     }
+    m_input.time = t;
+    StageContext c;
+    c.gust = gust_plate_terms(m_gust, m_flow, kin, t);
     const double W = m_eval.locate(m_flow, kin, m_input, nf);
     if (m_stage_kutta) {
         // Kutta condition at this stage: the nascent strength follows the state inside the
         // step. It starts each step from zero, which the Kutta condition of the previous
         // step's end already gives (set exactly, not to round-off, because the vortex released
         // then sits on the same circle point).
-        r.Gamma_n = nascent_zero ? 0.0 : kutta_strength(kin, W);
+        r.Gamma_n = nascent_zero ? 0.0 : kutta_strength(kin, W, c.gust);
         m_g[nf] = r.Gamma_n;
     }
     m_eval.finish(m_flow, kin, m_input);
     const WakeCoefficients& wc = m_eval.coefficients();
     r.Gamma_b = wc.Gamma_b;
 
-    StageContext c;
     c.wc = &wc;
+    if (c.gust.active)
+        c.gust_loads = gust_load_increments(m_gust, m_flow, kin, t, c.gust, [&](cplx zeta) {
+            return m_eval.conj_velocity_circle(m_flow, kin, zeta);
+        });
     c.Gamma_n = r.Gamma_n;
     // Rate of the Kutta sum over the convected vortices (independent of accelerations).
     if (m_stage_kutta)
@@ -250,6 +276,11 @@ StageResult Simulation::evaluate(double t, const SectionState& s, double* x, dou
     r.kin = kin;
     r.loads = stage_loads(c, kin, r.Gamma_n_dot);
     r.loads.leading_edge_suction = closed_form_loads(m_flow, kin, wc).leading_edge_suction;
+    if (c.gust.active) {
+        const cplx le = wc.dw_le - cplx(0.0, c.gust.kutta_le / (2.0 * k_pi * m_flow.R));
+        r.loads.leading_edge_suction =
+            m_flow.rho * k_pi * m_flow.R * m_flow.R * std::norm(le) / m_flow.chord;
+    }
     return r;
 }
 
@@ -261,7 +292,7 @@ void Simulation::shed(double t, const SectionState& s) {
     const double W = m_eval.locate(m_flow, k, m_input, m_n_free);
     const cplx xs = map.to_physical(m_zeta_star);
     m_x[m_n_free] = xs.real(), m_z[m_n_free] = xs.imag();
-    m_g[m_n_free] = kutta_strength(k, W);
+    m_g[m_n_free] = kutta_strength(k, W, gust_plate_terms(m_gust, m_flow, k, t));
     ++m_n_free;
 }
 
@@ -356,6 +387,7 @@ HistorySample Simulation::sample(double t, const StageResult& r, const StepLoads
     h.Fn_rk = before.valid ? before.Fn : nan;
     h.M_rk = before.valid ? -before.M : nan;
     h.n_vortices = static_cast<std::int64_t>(n_all());
+    h.gust_velocity = m_gust.profile(m_gust.xi(r.kin.H, t));
     return h;
 }
 

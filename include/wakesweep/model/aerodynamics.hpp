@@ -24,6 +24,8 @@
 
 namespace wakesweep::model {
 
+class GustField;
+
 struct FlowParams {
     double chord = 1.0;    // l [m]
     double R = 0.25;       // circle radius of the map [m]
@@ -158,6 +160,10 @@ class WakeEvaluator {
         // needs them only at the held vortices, which saves two thirds of the work.
         bool local_velocities = true;
         KernelOptions kernel;
+        // A gust (gust.hpp) adds its velocity at time `time` to the local velocities, so free
+        // vortices and held ones feel it; a flat wake still moves with the free stream.
+        const GustField* gust = nullptr;
+        double time = 0;
     };
     void evaluate(const FlowParams& flow, const PlateKinematics& kin, const Input& in) {
         locate(flow, kin, in);

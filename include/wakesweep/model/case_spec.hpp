@@ -136,6 +136,17 @@ struct SolverSpec {
     FarWakeSpec far_wake;
 };
 
+// A frozen gust convected with the free stream (gust.hpp, docs/model.md "Gusts"); none = no
+// gust, the case as before the keys existed.
+enum class GustType { none, sharp_edged, one_minus_cosine, harmonic };
+
+struct GustSpec {
+    GustType type = GustType::none;
+    double amplitude = 1.0; // w0, normal to the free stream, positive up [m/s]
+    double length = 10.0;   // one_minus_cosine: gust length L; harmonic: wavelength [m]
+    double front = 0.5;     // distance of the gust front upstream of the midchord at t = 0 [m]
+};
+
 struct OutputSpec {
     int history_every = 1; // store every n-th step of the time histories
     int wake_every = 100;  // store a wake snapshot every n-th step (0 = only the last)
@@ -146,6 +157,7 @@ struct CaseSpec {
     FlowSpec flow;
     MotionSpec motion;
     SolverSpec solver;
+    GustSpec gust;
     OutputSpec output;
 };
 

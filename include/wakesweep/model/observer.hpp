@@ -30,6 +30,7 @@ struct HistorySample {
         0; // Runge-Kutta-weighted mean of Fn over the step ending at `time` (NaN at 0) [N/m]
     double M_rk = 0;             // the same for M [N]
     std::int64_t n_vortices = 0; // wake vortices, nascent one included [-]
+    double gust_velocity = 0;    // gust wash w at the midchord (0 without a gust) [m/s]
 };
 
 // A wake snapshot: physical positions and circulations of every wake vortex.

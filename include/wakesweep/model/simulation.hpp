@@ -6,6 +6,7 @@
 
 #include "wakesweep/model/aerodynamics.hpp"
 #include "wakesweep/model/case_spec.hpp"
+#include "wakesweep/model/gust.hpp"
 #include "wakesweep/model/observer.hpp"
 
 #include <array>
@@ -50,8 +51,9 @@ class Simulation {
     // (accelerations zero for the section; solve_accelerations sets them).
     PlateKinematics kinematics(double t, const SectionState& s) const;
     // Strength of the nascent vortex from the Kutta condition (Eq. 20, Kelvin-consistent):
-    //   Gamma* = -(pi l U_e + Gamma_b0 + W) / kappa*,  W = sum_j Gamma_j kappa(zeta_j).
-    double kutta_strength(const PlateKinematics& k, double W) const;
+    //   Gamma* = -(pi l U_e + Gamma_b0 + W + G) / kappa*,  W = sum_j Gamma_j kappa(zeta_j),
+    //   G the gust's wash on the plate (gust.hpp; absent without a gust).
+    double kutta_strength(const PlateKinematics& k, double W, const GustPlateTerms& g) const;
     StageResult evaluate(double t, const SectionState& s, double* x, double* z, bool nascent_zero);
     // The loads of a stage for given accelerations (affine in dV_n/dt and alpha_ddot), with
     // the nascent vortex's rate of growth; gamma_dot receives that rate.
@@ -87,6 +89,7 @@ class Simulation {
     std::int64_t m_steps = 0;
     cplx m_zeta_star;
     double m_kappa_star = 0; // kappa(zeta*) of the Kutta condition
+    GustField m_gust;        // frozen gust field (inactive for gust.type none)
     // Section parameters (SI, radians).
     double m_mass = 0, m_inertia = 0, m_wx = 0, m_wz = 0, m_wa = 0;
     double m_cx = 0, m_cz = 0, m_ca = 0; // viscous damping coefficients
