@@ -2,6 +2,7 @@
 // references built into the model layer (sears.hpp): Kussner's function for a sharp-edged
 // gust and Sears' function for harmonic gusts, both on a fixed plate at zero incidence.
 #include "support/collect.hpp"
+#include "wakesweep/model/linear_gust.hpp"
 #include "wakesweep/model/sears.hpp"
 
 #include <catch2/catch.hpp>
@@ -101,5 +102,33 @@ TEST_CASE("Sears: harmonic gusts on a fixed plate", "[validation][gust][sears]")
                     << phase_deg << " deg");
         CHECK(std::abs(std::abs(S) / std::abs(Se) - 1.0) < 0.03);
         CHECK(std::abs(phase_deg) < 3.0);
+    }
+}
+
+TEST_CASE("1-cos gusts on the aeroelastic section against the linear Duhamel response",
+          "[validation][gust][aeroelastic]") {
+    // Reference: the built-in linear response (linear_gust.hpp: Theodorsen's aerodynamics in
+    // the time domain by Duhamel integrals of the exact Wagner and Kussner functions). Seed
+    // section (sigma 0.1, mu 0.05, 2.5/5 Hz), plunge and pitch free, u = 10 m/s, at rest at
+    // alpha_e = 0, 1-cos gust w0/u = 0.01 at L/l = 2, 5, 10, free wake (far wake beyond 5
+    // chords). Tolerance 2 % on peak |Fn| and peak |Hz| (issue 13); measured +0.14 to +0.32 %.
+    for (double L : {2.0, 5.0, 10.0}) {
+        CaseSpec c;
+        c.flow.u_inf = 10.0, c.section.chord = 1.0;
+        c.motion.type = MotionType::aeroelastic, c.motion.free.x = false;
+        c.section.equilibrium.alpha_deg = 0.0;
+        c.solver.dt = 2e-3, c.solver.t_end = L / 10.0 + 1.0, c.solver.far_wake.distance = 5.0;
+        c.output.wake_every = 0;
+        c.gust.type = GustType::one_minus_cosine, c.gust.amplitude = 0.1, c.gust.length = L;
+        c.gust.front = 0.5;
+        const LinearGustResponse lin = linear_gust_response(c);
+        const Collector out = testing::run(c);
+        double peak_F = 0, peak_H = 0;
+        for (const auto& r : out.rows)
+            peak_F = std::max(peak_F, std::abs(r.Fn)), peak_H = std::max(peak_H, std::abs(r.Hz));
+        INFO("L/l = " << L << ": peak Fn " << peak_F << " vs " << lin.peak_lift << ", peak Hz "
+                      << peak_H << " vs " << lin.peak_Hz);
+        CHECK(std::abs(peak_F / lin.peak_lift - 1.0) < 0.02);
+        CHECK(std::abs(peak_H / lin.peak_Hz - 1.0) < 0.02);
     }
 }

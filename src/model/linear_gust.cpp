@@ -1,0 +1,147 @@
+#include "wakesweep/model/linear_gust.hpp"
+
+#include "wakesweep/model/conformal_map.hpp"
+#include "wakesweep/model/gust.hpp"
+#include "wakesweep/model/sears.hpp"
+#include "wakesweep/model/wagner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+
+namespace wakesweep::model {
+
+std::vector<double> kussner_table(double ds, int n) {
+    std::vector<double> out(static_cast<std::size_t>(n), 0.0);
+    if (n <= 1) return out;
+    const double s_max = ds * (n - 1);
+    const double per = 2.0 * k_pi / (24.0 * std::max(s_max, 1.0));
+    // Simpson nodes and weights of sears.hpp's integral, shared by every s.
+    std::vector<double> k, w;
+    auto add = [&](double a, double b, double h) {
+        int m = std::max(2, static_cast<int>(std::ceil((b - a) / h)));
+        if (m % 2 != 0) ++m;
+        const double d = (b - a) / m;
+        for (int j = 0; j <= m; ++j) {
+            const double wj = (j == 0 || j == m ? 1.0 : (j % 2 != 0 ? 4.0 : 2.0)) * d / 3.0;
+            k.push_back(a + j * d), w.push_back(wj);
+        }
+    };
+    const double K = 400.0;
+    add(0.0, 0.05, std::min(2e-5, per));
+    add(0.05, 2.0, std::min(1e-3, per));
+    add(2.0, K, std::min(0.05, per));
+    std::vector<double> g(k.size());
+    double w0 = 0; // weight of the k = 0 node(s): integrand there is s
+    for (std::size_t j = 0; j < k.size(); ++j) {
+        if (k[j] == 0.0) {
+            w0 += w[j], g[j] = 0.0;
+            continue;
+        }
+        g[j] = w[j] * std::real(sears_s(k[j]) * std::polar(1.0, -k[j])) / k[j];
+    }
+    for (int i = 1; i < n; ++i) {
+        const double s = ds * i;
+        double sum = w0 * s;
+        for (std::size_t j = 0; j < k.size(); ++j) sum += g[j] * std::sin(k[j] * s);
+        const double tail = (std::pow(K, -1.5) * std::cos(K * s) / s -
+                             1.5 * std::pow(K, -2.5) * std::sin(K * s) / (s * s)) /
+                            (2.0 * std::sqrt(k_pi));
+        out[static_cast<std::size_t>(i)] = (2.0 / k_pi) * (sum + tail);
+    }
+    return out;
+}
+
+LinearGustResponse linear_gust_response(const CaseSpec& spec) {
+    LinearGustResponse r;
+    const double l = spec.section.chord, b = 0.5 * l, rho = spec.flow.rho, u = spec.flow.u_inf;
+    const double dt = spec.solver.dt;
+    const auto steps = static_cast<int>(std::llround(spec.solver.t_end / dt));
+    const double deg = k_pi / 180.0;
+    const double m = (k_pi / 4.0) * l * l * rho / spec.section.sigma;
+    const double J = (k_pi / 128.0) * l * l * l * l * rho / spec.section.mu;
+    const double wz = 2.0 * k_pi * spec.section.f_z_hz, wa = 2.0 * k_pi * spec.section.f_alpha_hz;
+    const double cz = 2.0 * spec.section.damping.z * m * wz;
+    const double ca = 2.0 * spec.section.damping.alpha * J * wa;
+    const auto& ini = spec.motion.initial;
+    const double Hz_e = spec.section.equilibrium.Hz.value_or(ini.Hz);
+    const double a_e = spec.section.equilibrium.alpha_deg.value_or(ini.alpha_deg) * deg;
+    const bool fz = spec.motion.free.z, fa = spec.motion.free.alpha;
+    // Indicial functions at half steps: ds/2 = u dt / (2b).
+    const double hs = 0.5 * u * dt / b;
+    const int nt = 2 * steps + 4;
+    std::vector<double> phi(static_cast<std::size_t>(nt)), psi = kussner_table(hs, nt);
+    for (int i = 0; i < nt; ++i) phi[static_cast<std::size_t>(i)] = wagner_phi(hs * i);
+    const GustField gust(spec.gust, u, spec.flow.beta_deg * deg, cplx(ini.Hx, ini.Hz));
+    // Leading edge of the undeflected plate (small motion: the gust seen at its rest place).
+    const cplx le(ini.Hx - b, ini.Hz);
+
+    struct Y {
+        double Z, Zd, a, ad;
+    };
+    Y y{ini.Hz - Hz_e, fz ? ini.Hz_dot : 0.0, ini.alpha_deg * deg - a_e,
+        fa ? ini.alpha_dot_deg * deg : 0.0};
+    auto w_of = [&](const Y& q) { return -q.Zd + u * q.a + 0.5 * b * q.ad; };
+    std::vector<double> dw, dg; // increments of w and of the gust at the leading edge
+    double w_prev = w_of(y), g_prev = gust.profile(gust.xi(le, 0.0));
+    // The step starting from w = 0, g = 0 before t = 0 (a start from a nonzero state).
+    dw.push_back(w_prev), dg.push_back(g_prev);
+    // Circulatory and gust lift at step n + 1 given the history up to n and the new w, g.
+    auto lift_cg = [&](int n1, double w_new, double g_new) {
+        double Lc = 0, Lg = 0;
+        // Increment j happened at t = 0 (j = 0) or mid-step j - 1/2: the indicial argument is
+        // 2 n1 - (2j - 1) half steps after it.
+        for (std::size_t jj = 0; jj < dw.size(); ++jj) {
+            const int j = static_cast<int>(jj);
+            const int idx = 2 * n1 - (j == 0 ? 0 : 2 * j - 1);
+            Lc += phi[static_cast<std::size_t>(idx)] * dw[static_cast<std::size_t>(j)];
+            Lg += psi[static_cast<std::size_t>(idx)] * dg[static_cast<std::size_t>(j)];
+        }
+        Lc += phi[1] * (w_new - w_prev), Lg += psi[1] * (g_new - g_prev);
+        return std::pair<double, double>{2.0 * k_pi * rho * u * b * Lc,
+                                         2.0 * k_pi * rho * u * b * Lg};
+    };
+    // Accelerations with the added mass on the left: (m + pi rho b^2) Z'' = ..., (J + pi rho
+    // b^4 / 8) alpha'' = ...
+    auto rates = [&](int n1, double t, const Y& q, double& lift) {
+        const double g = gust.profile(gust.xi(le, t));
+        const auto [Lc, Lg] = lift_cg(n1, w_of(q), g);
+        const double mz = m + k_pi * rho * b * b, ja = J + k_pi * rho * b * b * b * b / 8.0;
+        const double Zdd =
+            fz ? (k_pi * rho * b * b * u * q.ad + Lc + Lg - m * wz * wz * q.Z - cz * q.Zd) / mz
+               : 0.0;
+        const double add = fa ? (-k_pi * rho * b * b * (0.5 * u * b * q.ad) + 0.5 * b * (Lc + Lg) -
+                                 J * wa * wa * q.a - ca * q.ad) /
+                                    ja
+                              : 0.0;
+        lift = k_pi * rho * b * b * (-Zdd + u * q.ad) + Lc + Lg;
+        return Y{q.Zd, Zdd, q.ad, add};
+    };
+    auto record = [&](double t, const Y& q, double lift) {
+        r.time.push_back(t), r.Hz.push_back(q.Z + Hz_e), r.alpha.push_back(q.a + a_e);
+        r.lift.push_back(lift);
+        if (std::abs(lift) > r.peak_lift) r.peak_lift = std::abs(lift), r.peak_lift_time = t;
+        if (std::abs(q.Z) > r.peak_Hz) r.peak_Hz = std::abs(q.Z), r.peak_Hz_time = t;
+        if (std::abs(q.a) > r.peak_alpha) r.peak_alpha = std::abs(q.a), r.peak_alpha_time = t;
+    };
+    double lift0 = 0;
+    Y d0 = rates(0, 0.0, y, lift0);
+    record(0.0, y, lift0);
+    for (int n = 0; n < steps; ++n) {
+        const double t = n * dt, t1 = t + dt;
+        const Y p{y.Z + dt * d0.Z, y.Zd + dt * d0.Zd, y.a + dt * d0.a, y.ad + dt * d0.ad};
+        double lift1 = 0;
+        const Y d1 = rates(n + 1, t1, p, lift1);
+        y = Y{y.Z + 0.5 * dt * (d0.Z + d1.Z), y.Zd + 0.5 * dt * (d0.Zd + d1.Zd),
+              y.a + 0.5 * dt * (d0.a + d1.a), y.ad + 0.5 * dt * (d0.ad + d1.ad)};
+        // Commit the step's increments, then the rates at the new state.
+        const double w_new = w_of(y), g_new = gust.profile(gust.xi(le, t1));
+        dw.push_back(w_new - w_prev), dg.push_back(g_new - g_prev);
+        w_prev = w_new, g_prev = g_new;
+        d0 = rates(n + 1, t1, y, lift1);
+        record(t1, y, lift1);
+    }
+    return r;
+}
+
+} // namespace wakesweep::model
