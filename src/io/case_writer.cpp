@@ -62,6 +62,17 @@ constexpr ColumnSpec k_history_columns[] = {
     {"n_vortices", "1", "number of wake vortices, nascent one included", true},
 };
 constexpr std::size_t k_history_doubles = std::size(k_history_columns) - 1;
+// Appended after n_vortices in gust cases only (a case without a gust keeps its file as before).
+constexpr ColumnSpec k_gust_velocity_column{
+    "gust_velocity", "m/s",
+    "gust velocity w at the midchord, normal to the free stream, positive up (0 outside the "
+    "gust)"};
+
+std::vector<ColumnSpec> history_columns(bool gust) {
+    std::vector<ColumnSpec> out(std::begin(k_history_columns), std::end(k_history_columns));
+    if (gust) out.push_back(k_gust_velocity_column);
+    return out;
+}
 
 // Group `wake`, CF contiguous ragged array: per snapshot on `snapshot`, per vortex on `vortex`.
 constexpr ColumnSpec k_snapshot_columns[] = {
@@ -213,14 +224,15 @@ struct CaseWriter::Impl {
     // Declaration order = reverse closing order: datasets, then groups, then the file.
     hdf5::File file;
     hdf5::Group wake_group;
+    std::vector<ColumnSpec> history_specs; // the Table's columns point into it
     Table history;
     Table snapshots;
     Table vortices;
 
     Impl(std::string part_path, const CaseWriterOptions& opts)
         : options(opts), part(std::move(part_path)), file(hdf5::File::create(part)),
-          wake_group(file.create_group("wake")),
-          history(file, k_history_columns, "time", true, opts.history_chunk),
+          wake_group(file.create_group("wake")), history_specs(history_columns(opts.gust_velocity)),
+          history(file, history_specs, "time", true, opts.history_chunk),
           snapshots(wake_group, k_snapshot_columns, "snapshot", false, opts.snapshot_chunk),
           vortices(wake_group, k_vortex_columns, "vortex", false, opts.vortex_chunk) {}
 
@@ -291,6 +303,8 @@ void CaseWriter::history(const model::HistorySample& sample) {
                                               sample.M_rk};
     for (std::size_t i = 0; i < k_history_doubles; ++i) table.column(i).reals.push_back(values[i]);
     table.column(k_history_doubles).integers.push_back(sample.n_vortices);
+    if (m_impl->options.gust_velocity)
+        table.column(k_history_doubles + 1).reals.push_back(sample.gust_velocity);
     ++m_history_rows;
     try {
         m_impl->flush_if_full(table);

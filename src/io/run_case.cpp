@@ -29,6 +29,7 @@ model::CaseOutcome run_case_to_file(const model::CaseSpec& spec, const std::stri
                                     const RunCaseOptions& options) {
     CaseWriterOptions wopt;
     wopt.durable = options.durable;
+    wopt.gust_velocity = spec.gust.type != model::GustType::none;
     CaseWriter writer(path, wopt);
     model::CaseOutcome outcome;
     try {

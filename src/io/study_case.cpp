@@ -46,6 +46,7 @@ study::CaseResult run_study_case(const model::CaseSpec& spec, const std::string&
     try {
         CaseWriterOptions options;
         options.durable = durable;
+        options.gust_velocity = spec.gust.type != model::GustType::none;
         writer = std::make_unique<CaseWriter>(path, options);
     } catch (const std::exception& e) {
         result.status = model::CaseStatus::failed;

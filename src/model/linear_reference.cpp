@@ -3,6 +3,7 @@
 #include "wakesweep/model/conformal_map.hpp"
 #include "wakesweep/model/describing_function.hpp"
 #include "wakesweep/model/flutter.hpp"
+#include "wakesweep/model/linear_gust.hpp"
 
 namespace wakesweep::model {
 
@@ -26,6 +27,13 @@ std::optional<LinearReference> linear_reference(const CaseSpec& spec) {
     r.pitch_frequency_hz = p.pitch_frequency_hz;
     r.lco_amplitude_deg = lco.amplitude_deg;
     r.lco_frequency_hz = lco.frequency_hz;
+    if (spec.gust.type != GustType::none && spec.flow.u_inf > 0.0) {
+        const LinearGustResponse g = linear_gust_response(spec);
+        r.has_gust = true;
+        r.gust_peak_lift = g.peak_lift, r.gust_peak_lift_time = g.peak_lift_time;
+        r.gust_peak_Hz = g.peak_Hz, r.gust_peak_Hz_time = g.peak_Hz_time;
+        r.gust_peak_alpha = g.peak_alpha, r.gust_peak_alpha_time = g.peak_alpha_time;
+    }
     return r;
 }
 

@@ -46,6 +46,7 @@ struct CaseWriterOptions {
     std::size_t snapshot_chunk = 1024; // snapshots per chunk of wake/time, wake/count [-]
     std::size_t vortex_chunk = 16384;  // vortices per chunk of wake/x, z, gamma [-]
     bool durable = true;               // fsync the file before the rename in finish()
+    bool gust_velocity = false;        // add the history `gust_velocity` (gust cases only)
 };
 
 class CaseWriter final : public model::Observer {

@@ -31,6 +31,16 @@ struct LinearReference {
     double pitch_frequency_hz = nan;  // its damped frequency [Hz]
     double lco_amplitude_deg = nan;   // describing function: stable LCO at flow.u_inf [deg]
     double lco_frequency_hz = nan;    // its frequency [Hz]
+    // Gust cases only (gust.type not none; linear_gust.hpp, Duhamel integrals of Wagner's and
+    // Kussner's functions): the linear response's peaks. Visited only when has_gust, so cases
+    // without a gust keep exactly their attributes.
+    bool has_gust = false;
+    double gust_peak_lift = nan;       // max |L| [N/m]
+    double gust_peak_lift_time = nan;  // its time [s]
+    double gust_peak_Hz = nan;         // max |Hz - Hz_e| [m]
+    double gust_peak_Hz_time = nan;    // its time [s]
+    double gust_peak_alpha = nan;      // max |alpha - alpha_e| [rad]
+    double gust_peak_alpha_time = nan; // its time [s]
 };
 
 // Calls v(name, units, value) for every quantity of `r` (LinearReference or const
@@ -49,6 +59,14 @@ void visit_linear_reference(R& r, V&& v) {
     v("pitch_frequency_hz", "Hz", r.pitch_frequency_hz);
     v("lco_amplitude_deg", "deg", r.lco_amplitude_deg);
     v("lco_frequency_hz", "Hz", r.lco_frequency_hz);
+    if (r.has_gust) {
+        v("gust_peak_lift", "N/m", r.gust_peak_lift);
+        v("gust_peak_lift_time", "s", r.gust_peak_lift_time);
+        v("gust_peak_Hz", "m", r.gust_peak_Hz);
+        v("gust_peak_Hz_time", "s", r.gust_peak_Hz_time);
+        v("gust_peak_alpha", "rad", r.gust_peak_alpha);
+        v("gust_peak_alpha_time", "s", r.gust_peak_alpha_time);
+    }
 }
 
 // The reference of an aeroelastic case (flutter.hpp: linear_results, flutter_pk,
