@@ -70,8 +70,29 @@ LinearGustResponse linear_gust_response(const CaseSpec& spec) {
     // Indicial functions at half steps: ds/2 = u dt / (2b).
     const double hs = 0.5 * u * dt / b;
     const int nt = 2 * steps + 4;
-    std::vector<double> phi(static_cast<std::size_t>(nt)), psi = kussner_table(hs, nt);
-    for (int i = 0; i < nt; ++i) phi[static_cast<std::size_t>(i)] = wagner_phi(hs * i);
+    // Exact values at every half step up to s = 2 (the square-root start), beyond on a grid of
+    // 0.1 interpolated linearly (|psi''|, |phi''| < 0.05 there: error < 1e-4).
+    const int n_fine = std::min(nt, static_cast<int>(std::ceil(2.0 / hs)) + 2);
+    std::vector<double> psi = kussner_table(hs, n_fine), phi(static_cast<std::size_t>(nt));
+    psi.resize(static_cast<std::size_t>(nt));
+    const double s_max = hs * (nt - 1), dc = 0.1;
+    const int n_coarse = static_cast<int>(std::ceil(s_max / dc)) + 2;
+    const std::vector<double> psi_c =
+        nt > n_fine ? kussner_table(dc, n_coarse) : std::vector<double>{};
+    std::vector<double> phi_c(psi_c.size());
+    for (std::size_t i = 0; i < phi_c.size(); ++i)
+        phi_c[i] = wagner_phi(dc * static_cast<double>(i));
+    for (int i = 0; i < nt; ++i) {
+        const double si = hs * i;
+        if (i < n_fine) {
+            phi[static_cast<std::size_t>(i)] = wagner_phi(si);
+            continue;
+        }
+        const auto j = static_cast<std::size_t>(si / dc);
+        const double f = si / dc - static_cast<double>(j);
+        psi[static_cast<std::size_t>(i)] = (1.0 - f) * psi_c[j] + f * psi_c[j + 1];
+        phi[static_cast<std::size_t>(i)] = (1.0 - f) * phi_c[j] + f * phi_c[j + 1];
+    }
     const GustField gust(spec.gust, u, spec.flow.beta_deg * deg, cplx(ini.Hx, ini.Hz));
     // Leading edge of the undeflected plate (small motion: the gust seen at its rest place).
     const cplx le(ini.Hx - b, ini.Hz);

@@ -11,7 +11,8 @@
 // (Bisplinghoff, Ashley & Halfman, Aeroelasticity, 1955, Secs. 5-6 and 5-7: the circulatory and
 // the gust lift act at the quarter chord), with m Z'' = L - k_z Z, J alpha'' = M - k_a (alpha -
 // alpha_e), the structural damping of the spec, lag not modelled (uncoupled in linear theory).
-// Stieltjes sums at mid-steps, Heun's method in time (second order), the spec's step.
+// Stieltjes sums at mid-steps, Heun's method in time (second order), the spec's step; the
+// indicial functions exact at every half step to s = 2, beyond interpolated from a 0.1 grid.
 
 #include "wakesweep/model/case_spec.hpp"
 
