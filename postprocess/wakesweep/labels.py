@@ -36,6 +36,10 @@ PARAM_LABELS = {
     "solver.shedding": ("shedding", ""),
     "solver.shed_offset": ("δ", ""),
     "solver.vortex_core": ("core", "m"),
+    "gust.type": ("gust", ""),
+    "gust.amplitude": ("w0", "m/s"),
+    "gust.length": ("L_g", "m"),
+    "gust.front": ("gust front", "m"),
 }
 
 # history variable -> (symbol, unit shown, factor from the stored SI unit)

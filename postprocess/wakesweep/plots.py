@@ -621,3 +621,61 @@ def plot_scatter(study: "pd.DataFrame | PathLike", x: str, y: str | Sequence[str
     for panel in axes[len(ys):]:
         panel.set_visible(False)
     return _finish(fig, out)
+
+
+def gust_peaks(case: Any) -> dict[str, float]:
+    """Peaks of a gust case: its free-wake (or flat-wake) histories' max |Fn| [N/m] and
+    max |Hz − H_ze| [m], and the built-in linear reference's ``linear.gust_peak_lift`` and
+    ``linear.gust_peak_Hz`` (Duhamel integrals of Küssner and Wagner; NaN when absent)."""
+    if isinstance(case, (str, os.PathLike)):
+        case = load_case(case)
+    p = case_params(case)
+    hz_e = p.get("section.equilibrium.Hz")
+    hz_e = float(hz_e) if hz_e is not None else float(p.get("motion.initial.Hz") or 0.0)
+    attrs = getattr(case, "attrs", {})
+    nan = float("nan")
+    return {
+        "length": float(p.get("gust.length")),
+        "Fn": float(np.nanmax(np.abs(column(case, "Fn")))),
+        "Hz": float(np.nanmax(np.abs(column(case, "Hz") - hz_e))),
+        "linear_Fn": float(attrs.get("linear.gust_peak_lift", nan)),
+        "linear_Hz": float(attrs.get("linear.gust_peak_Hz", nan)),
+    }
+
+
+def plot_gust_envelope(cases: Cases, ax: AxesArg = None,
+                       out: PathLike | None = None) -> Figure:
+    """Gust envelope: peak |Fn| and peak |Hz| against the gust length L_g/l (log axis), one line
+    per group of cases that differ in anything but gust.length (legend: the gust keys and
+    whatever else varies), the simulation (markers, solid) beside the built-in linear
+    reference (dashed, ``linear.gust_peak_*``). Cases without a gust are left out."""
+    cases = [c for c in _as_cases(cases) if case_params(c).get("gust.type") not in (None, "none")]
+    if not cases:
+        raise ValueError("no gust case (gust.type none or absent in every case)")
+    params = [case_params(c) for c in cases]
+    keys = [k for k in legend_keys(params) if k not in ("gust.length", "solver.t_end")]
+    groups: dict[tuple, list[Any]] = {}
+    for c, p in zip(cases, params):
+        groups.setdefault(tuple(str(p.get(k)) for k in keys), []).append(c)
+    fig, axes = _axes_list(ax, 2, (7.0, 7.0))
+    for n, (gkey, members) in enumerate(groups.items()):
+        peaks = sorted((gust_peaks(c) for c in members), key=lambda d: d["length"])
+        chord = float(case_params(members[0]).get("section.chord") or 1.0)
+        x = np.array([d["length"] for d in peaks]) / chord
+        p0 = case_params(members[0])
+        name = ", ".join(labels.param_text(k, p0.get(k)) for k in keys) or f"gust {p0.get('gust.type')}"
+        color = f"C{n % 10}"
+        for a, var, unit in ((axes[0], "Fn", "N/m"), (axes[1], "Hz", "m")):
+            a.plot(x, [d[var] for d in peaks], "o-", color=color, ms=4,
+                   label=f"{p0.get('solver.wake')} wake, {name}")
+            a.plot(x, [d["linear_" + var] for d in peaks], "--", color=color,
+                   label=f"linear (Küssner/Wagner), {name}")
+            a.set_xscale("log")
+            a.set_xlabel("gust length L_g / l")
+            a.grid(True, alpha=0.3, which="both")
+    axes[0].set_ylabel("peak |F_n| [N/m]")
+    axes[1].set_ylabel("peak |H_z − H_ze| [m]")
+    axes[0].legend(fontsize="small")
+    fig.suptitle("Gust envelope: " + (headline(params[0], exclude=set(keys)) or "gust cases"),
+                 fontsize="medium")
+    return _finish(fig, out)

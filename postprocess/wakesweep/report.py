@@ -235,6 +235,11 @@ def write_report(directory: str | os.PathLike[str], out_dir: str | os.PathLike[s
         except (LookupError, ValueError, OSError) as err:
             log(f"skipped {name}: {err}")
 
+    # Gust envelope: peaks against gust length, the linear reference beside.
+    gusts = [p for p in good if cases[p].get("gust.type") not in (None, "none")]
+    if gusts:
+        save(plots.plot_gust_envelope, "gust_envelope.png", [load_case(p) for p in gusts])
+
     # The flutter boundary.
     flutter = load_flutter(directory)
     if flutter is not None and len(flutter):
