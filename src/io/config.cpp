@@ -49,7 +49,7 @@ constexpr std::array<std::string_view, 2> k_shedding_names{"stage_kutta", "fixed
 // KernelKind::automatic is spelt `auto` (a C++ keyword).
 constexpr std::array<std::string_view, 4> k_kernel_names{"direct", "reference", "fmm", "auto"};
 constexpr std::array<std::string_view, 4> k_gust_names{"none", "sharp_edged", "one_minus_cosine",
-                                                      "harmonic"};
+                                                       "harmonic"};
 // motion.free entries, in canonical order.
 constexpr std::array<std::string_view, 3> k_dof_names{"x", "z", "alpha"};
 

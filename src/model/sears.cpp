@@ -42,7 +42,8 @@ double kussner_psi(double s) {
     const double K = 400.0, per = 2.0 * k_pi / (24.0 * s); // 24 points per period of sin(k s)
     // C(k) has a k log k term at the origin: small steps there.
     const double body = simpson(0.0, 0.05, std::min(2e-5, per)) +
-                        simpson(0.05, 2.0, std::min(1e-3, per)) + simpson(2.0, K, std::min(0.05, per));
+                        simpson(0.05, 2.0, std::min(1e-3, per)) +
+                        simpson(2.0, K, std::min(0.05, per));
     const double tail = tail_integral(K, s) / (2.0 * std::sqrt(k_pi));
     return (2.0 / k_pi) * (body + tail);
 }
