@@ -101,6 +101,10 @@ void check_same(const CaseSpec& a, const CaseSpec& b) {
     check_same(a.solver.far_wake.distance, b.solver.far_wake.distance, "solver.far_wake.distance");
     check_same(a.solver.far_wake.spacing, b.solver.far_wake.spacing, "solver.far_wake.spacing");
     CHECK(a.solver.threads == b.solver.threads);
+    CHECK(a.gust.type == b.gust.type);
+    check_same(a.gust.amplitude, b.gust.amplitude, "gust.amplitude");
+    check_same(a.gust.length, b.gust.length, "gust.length");
+    check_same(a.gust.front, b.gust.front, "gust.front");
     CHECK(a.output.history_every == b.output.history_every);
     CHECK(a.output.wake_every == b.output.wake_every);
 }
@@ -137,6 +141,7 @@ CaseSpec full_case() {
     c.solver.fmm_tolerance = 1.0e-8;
     c.solver.threads = 2;
     c.solver.far_wake = {8.0, 0.2};
+    c.gust = {model::GustType::harmonic, 0.3, 4.5, 1.25};
     c.output.history_every = 5;
     c.output.wake_every = 0;
     return c;
@@ -333,8 +338,10 @@ TEST_CASE("parse_case(to_yaml(s)) reproduces s bit for bit", "[io][config]") {
 TEST_CASE("flatten, canonical_parameters and the key list agree with the schema", "[io][config]") {
     const io::Parameters flat = io::flatten(full_case());
     const std::vector<std::string>& keys = io::case_keys();
-    // 17 section + 3 flow + 15 motion + 13 solver + 2 output keys (the schema in config.hpp).
-    REQUIRE(keys.size() == 50);
+    // 17 section + 3 flow + 15 motion + 13 solver + 4 gust + 2 output keys (the schema in
+    // config.hpp); a case without a gust flattens without the gust keys.
+    REQUIRE(keys.size() == 54);
+    CHECK(io::flatten(CaseSpec{}).size() == 50);
     REQUIRE(flat.size() == keys.size());
     for (std::size_t i = 0; i < keys.size(); ++i) CHECK(flat[i].first == keys[i]);
     CHECK(flat.front() == std::pair<std::string, std::string>{"section.chord", "0.5"});
