@@ -32,16 +32,23 @@ TEST_CASE("linear reference: p and p-k of the paper section, none for a prescrib
 }
 
 TEST_CASE("linear reference: the visitor names every field once", "[unit][linear_reference]") {
-    model::LinearReference r;
-    std::set<std::string> names;
-    double k = 0.0;
-    model::visit_linear_reference(r, [&](const char* name, const char*, double& value) {
-        CHECK(names.insert(name).second);
-        value = ++k;
-    });
-    CHECK(names.size() == sizeof(model::LinearReference) / sizeof(double));
-    CHECK(r.flutter_speed_p == 1.0);
-    CHECK(r.lco_frequency_hz == static_cast<double>(names.size()));
+    // The fields are doubles and one bool (has_gust, padded to a double's size) that switches
+    // the gust fields on: with it every double is named once, without it the gust's six are not.
+    for (bool gust : {false, true}) {
+        model::LinearReference r;
+        r.has_gust = gust;
+        std::set<std::string> names;
+        double k = 0.0;
+        model::visit_linear_reference(r, [&](const char* name, const char*, double& value) {
+            CHECK(names.insert(name).second);
+            value = ++k;
+        });
+        const std::size_t doubles = sizeof(model::LinearReference) / sizeof(double) - 1;
+        CHECK(names.size() == (gust ? doubles : doubles - 6));
+        CHECK(r.flutter_speed_p == 1.0);
+        CHECK(r.lco_frequency_hz == 12.0);
+        CHECK(gust == (r.gust_peak_alpha_time == 18.0));
+    }
 }
 
 TEST_CASE("metrics: the visitor names every field once, in metric_info order", "[unit][metrics]") {
