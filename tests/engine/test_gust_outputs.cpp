@@ -13,7 +13,7 @@
 using namespace wakesweep;
 
 TEST_CASE("gust outputs appear in gust cases only", "[engine][gust]") {
-    const auto dir = testing::scratch_dir("gust_outputs", "files");
+    const auto dir = test::scratch_dir("gust_outputs", "files");
     model::CaseSpec c;
     c.flow.u_inf = 10.0;
     c.motion.type = model::MotionType::aeroelastic, c.motion.free.x = false;

@@ -41,6 +41,7 @@ motion:
     Gamma_b: 0.125
   pitch: {amplitude_deg: 2, frequency_hz: 1.5, phase_deg: 90}
   plunge: {amplitude: 0.05, frequency_hz: 3, phase_deg: -45}
+gust: {type: harmonic, amplitude: 0.3, length: 4.5, front: 1.25}
 output:
   history_every: 5
   wake_every: 0
