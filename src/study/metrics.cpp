@@ -28,15 +28,16 @@ struct DofFields {
     double Metrics::*final_value;
     double Metrics::*steady;
     double Metrics::*peak;
+    double Metrics::*peak_time;
     double Metrics::*frequency_hz;
     double Metrics::*damping_ratio;
 };
 constexpr std::array<DofFields, 3> k_dof_fields{{
-    {&Metrics::Hx_final, &Metrics::Hx_steady, &Metrics::Hx_peak, &Metrics::Hx_frequency_hz,
-     &Metrics::Hx_damping_ratio},
-    {&Metrics::Hz_final, &Metrics::Hz_steady, &Metrics::Hz_peak, &Metrics::Hz_frequency_hz,
-     &Metrics::Hz_damping_ratio},
-    {&Metrics::alpha_final, &Metrics::alpha_steady, &Metrics::alpha_peak,
+    {&Metrics::Hx_final, &Metrics::Hx_steady, &Metrics::Hx_peak, &Metrics::Hx_peak_time,
+     &Metrics::Hx_frequency_hz, &Metrics::Hx_damping_ratio},
+    {&Metrics::Hz_final, &Metrics::Hz_steady, &Metrics::Hz_peak, &Metrics::Hz_peak_time,
+     &Metrics::Hz_frequency_hz, &Metrics::Hz_damping_ratio},
+    {&Metrics::alpha_final, &Metrics::alpha_steady, &Metrics::alpha_peak, &Metrics::alpha_peak_time,
      &Metrics::alpha_frequency_hz, &Metrics::alpha_damping_ratio},
 }};
 
@@ -55,7 +56,21 @@ void history_metrics(std::span<const double> q, const ResampledSignal& r, const 
     const InverseTailFit fit = fit_inverse_tail(s, tail);
     if (fit.status == FitStatus::ok || fit.status == FitStatus::constant_signal)
         out.*f.steady = fit.steady_value;
-    out.*f.peak = peak_deviation(s, 0.0).value;
+    const PeakDeviation peak = peak_deviation(s, 0.0);
+    out.*f.peak = peak.value;
+    out.*f.peak_time = peak.time;
+}
+
+// Fn_peak, Fn_peak_time: largest |Fn| of the stored samples (first occurrence); NaN if a
+// sample is not finite or the history is missing.
+void load_metrics(const Histories& h, Metrics& out) {
+    if (h.Fn.empty() || h.Fn.size() != h.time.size()) return;
+    double peak = -1.0, time = Metrics::nan;
+    for (std::size_t i = 0; i < h.Fn.size(); ++i) {
+        if (!std::isfinite(h.Fn[i])) return;
+        if (std::abs(h.Fn[i]) > peak) peak = std::abs(h.Fn[i]), time = h.time[i];
+    }
+    out.Fn_peak = peak, out.Fn_peak_time = time;
 }
 
 // q_frequency_hz, q_damping_ratio of one history.
@@ -117,6 +132,7 @@ void HistoryRecorder::history(const model::HistorySample& sample) {
     m_histories.Hx.push_back(sample.Hx);
     m_histories.Hz.push_back(sample.Hz);
     m_histories.alpha.push_back(sample.alpha);
+    m_histories.Fn.push_back(sample.Fn);
 }
 
 Metrics compute_metrics(const model::CaseSpec& spec, const Histories& h,
@@ -132,6 +148,7 @@ Metrics compute_metrics(const model::CaseSpec& spec, const Histories& h,
             history_metrics(series[d], uniform[d], k_dof_fields[d], out);
             if (aeroelastic && free[d]) mode_metrics(uniform[d], k_dof_fields[d], out);
         }
+        load_metrics(h, out);
         if (aeroelastic) {
             if (const std::optional<DampedMode> mode = least_damped(spec, uniform)) {
                 out.response_decay_rate = mode->decay_rate;

@@ -66,5 +66,6 @@ TEST_CASE("metrics: the visitor names every field once, in metric_info order", "
     CHECK(i == sizeof(study::Metrics) / sizeof(double));
     CHECK(m.Hx_final == 1.0);
     CHECK(m.response_decay_rate == 16.0);
-    CHECK(m.linear_divergence_speed == static_cast<double>(i));
+    CHECK(m.linear_divergence_speed == 20.0);
+    CHECK(m.Fn_peak_time == static_cast<double>(i)); // the last in storage order
 }

@@ -6,7 +6,9 @@
 //   q_final   last stored value
 //   q_steady  c0 of the least-squares fit q = c0 + c1/t over the last third of the record
 //             (signal_analysis.hpp, fit_inverse_tail, p = 1): the limit the history tends to
-//   q_peak    max |q| over the record
+//   q_peak    max |q| over the record; q_peak_time [s] the time it first occurs
+// Fn_peak [N/m], Fn_peak_time [s]: largest |Fn| of the stored history and its time (the peak
+//   normal load a gust response is judged by; NaN if a stored Fn is not finite)
 // For each degree of freedom that moves (aeroelastic cases; NaN otherwise), from its history:
 //   q_frequency_hz, q_damping_ratio   the dominant oscillatory mode of a damped-sinusoid fit
 //             over the whole record (matrix pencil, signal_analysis.hpp: fit_damped_modes +
@@ -51,17 +53,19 @@ struct MetricInfo {
 // The metrics of one case; NaN = not defined (or not known).
 struct Metrics {
     static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-    double Hx_final = nan, Hx_steady = nan, Hx_peak = nan;          // [m]
-    double Hz_final = nan, Hz_steady = nan, Hz_peak = nan;          // [m]
-    double alpha_final = nan, alpha_steady = nan, alpha_peak = nan; // [rad]
-    double Hx_frequency_hz = nan, Hx_damping_ratio = nan;           // [Hz], [-]
-    double Hz_frequency_hz = nan, Hz_damping_ratio = nan;           // [Hz], [-]
-    double alpha_frequency_hz = nan, alpha_damping_ratio = nan;     // [Hz], [-]
-    double response_decay_rate = nan;                               // [1/s]
-    double response_frequency_hz = nan;                             // [Hz]
-    double linear_flutter_speed_p = nan;                            // [m/s]
-    double linear_flutter_frequency_hz_p = nan;                     // [Hz]
-    double linear_divergence_speed = nan;                           // [m/s]
+    double Hx_final = nan, Hx_steady = nan, Hx_peak = nan;                // [m]
+    double Hz_final = nan, Hz_steady = nan, Hz_peak = nan;                // [m]
+    double alpha_final = nan, alpha_steady = nan, alpha_peak = nan;       // [rad]
+    double Hx_frequency_hz = nan, Hx_damping_ratio = nan;                 // [Hz], [-]
+    double Hz_frequency_hz = nan, Hz_damping_ratio = nan;                 // [Hz], [-]
+    double alpha_frequency_hz = nan, alpha_damping_ratio = nan;           // [Hz], [-]
+    double response_decay_rate = nan;                                     // [1/s]
+    double response_frequency_hz = nan;                                   // [Hz]
+    double linear_flutter_speed_p = nan;                                  // [m/s]
+    double linear_flutter_frequency_hz_p = nan;                           // [Hz]
+    double linear_divergence_speed = nan;                                 // [m/s]
+    double Hx_peak_time = nan, Hz_peak_time = nan, alpha_peak_time = nan; // [s]
+    double Fn_peak = nan, Fn_peak_time = nan;                             // [N/m], [s]
 };
 
 // Calls v(MetricInfo, value) for every field of `m` (Metrics or const Metrics), in storage order.
@@ -118,6 +122,12 @@ void visit_metrics(M& m, V&& v) {
     v(MetricInfo{"linear_divergence_speed", "m/s",
                  "static divergence speed of the section (linear theory)"},
       m.linear_divergence_speed);
+    // Appended after the older metrics so that their storage order stays as it was.
+    v(MetricInfo{"Hx_peak_time", "s", "time of the largest |Hx|"}, m.Hx_peak_time);
+    v(MetricInfo{"Hz_peak_time", "s", "time of the largest |Hz|"}, m.Hz_peak_time);
+    v(MetricInfo{"alpha_peak_time", "s", "time of the largest |alpha|"}, m.alpha_peak_time);
+    v(MetricInfo{"Fn_peak", "N/m", "largest |Fn| (normal force) over the record"}, m.Fn_peak);
+    v(MetricInfo{"Fn_peak_time", "s", "time of the largest |Fn|"}, m.Fn_peak_time);
 }
 
 // Every metric, in storage order (visit_metrics' MetricInfo).
@@ -129,6 +139,7 @@ struct Histories {
     std::vector<double> Hx;    // [m]
     std::vector<double> Hz;    // [m]
     std::vector<double> alpha; // [rad]
+    std::vector<double> Fn;    // normal force [N/m]
 };
 
 // Observer that keeps the histories (ignores wake snapshots).
