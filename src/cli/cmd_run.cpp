@@ -2,6 +2,7 @@
 // started by mpirun/srun, into DIR/study.resolved.yaml, DIR/cases/<id>.h5, DIR/study.h5,
 // DIR/summary.csv.
 #include "wakesweep/cli/commands.hpp"
+#include "wakesweep/io/checkpoint_file.hpp"
 #include "wakesweep/io/hdf5.hpp"
 #include "wakesweep/io/output_dir.hpp"
 #include "wakesweep/io/provenance.hpp"
@@ -9,8 +10,10 @@
 #include "wakesweep/io/study_config.hpp"
 #include "wakesweep/io/study_index.hpp"
 #include "wakesweep/study/adaptive_study.hpp"
+#include "wakesweep/study/bifurcation.hpp"
 #include "wakesweep/study/cost.hpp"
 #include "wakesweep/study/flutter_search.hpp"
+#include "wakesweep/study/metrics.hpp"
 #include "wakesweep/study/mpi_farm.hpp"
 #include "wakesweep/study/resources.hpp"
 #include "wakesweep/study/study_runner.hpp"
@@ -170,7 +173,10 @@ struct RunContext {
 // How a run looks up and runs the cases of `list` (index = position in the list) in
 // DIR/cases: trusted stored files are kept (unless written by another build, or corrupt under
 // --verify), the others run and are stored.
-study::CaseStore case_store(RunContext& ctx, const std::vector<io::StudyCase>& list) {
+// restarts (optional): per case of `list`, the id of the case whose final state it continues
+// ("" = none; a continuation step of a bifurcation study).
+study::CaseStore case_store(RunContext& ctx, const std::vector<io::StudyCase>& list,
+                            const std::vector<std::string>* restarts = nullptr) {
     const auto case_path = [&ctx, &list](std::size_t i) {
         return (ctx.dir / "cases" / (list[i].id + ".h5")).string();
     };
@@ -196,21 +202,43 @@ study::CaseStore case_store(RunContext& ctx, const std::vector<io::StudyCase>& l
         }
         return row;
     };
-    store.run = [&ctx, &list, case_path](std::size_t i, int kernel_threads,
-                                         const std::atomic<bool>& stop) {
+    store.run = [&ctx, &list, case_path, restarts](std::size_t i, int kernel_threads,
+                                                   const std::atomic<bool>& stop) {
         model::CaseSpec spec = list[i].spec;
         if (spec.solver.threads == 0) spec.solver.threads = kernel_threads;
-        return io::run_study_case(spec, case_path(i), {ctx.study.name, list[i].index, list[i].id},
-                                  &stop, !ctx.args.no_fsync, !ctx.args.force);
+        const io::StudyCaseLabel label{ctx.study.name, list[i].index, list[i].id};
+        const std::string from = restarts != nullptr ? (*restarts)[i] : std::string();
+        if (from.empty())
+            return io::run_study_case(spec, case_path(i), label, &stop, !ctx.args.no_fsync,
+                                      !ctx.args.force);
+        // A continuation step: the final state of case `from`, with this case's parameters.
+        study::CaseResult refused;
+        refused.index = list[i].index;
+        try {
+            const io::RestartSource source =
+                io::load_restart_source((ctx.dir / "cases" / (from + ".h5")).string());
+            if (const std::string why =
+                    model::restart_conflict(source.spec, source.checkpoint, spec);
+                !why.empty()) {
+                refused.message = fmt::format("cannot continue case {}: {}", from, why);
+                return refused;
+            }
+            return io::run_study_case(spec, case_path(i), label, &stop, !ctx.args.no_fsync,
+                                      !ctx.args.force, &source.checkpoint, from);
+        } catch (const std::exception& e) {
+            refused.message = fmt::format("cannot continue case {}: {}", from, e.what());
+            return refused;
+        }
     };
     return store;
 }
 
-study::StudyRunReport run_cases(RunContext& ctx, const std::vector<io::StudyCase>& list) {
+study::StudyRunReport run_cases(RunContext& ctx, const std::vector<io::StudyCase>& list,
+                                const std::vector<std::string>* restarts = nullptr) {
     std::vector<double> cost;
     cost.reserve(list.size());
     for (const io::StudyCase& c : list) cost.push_back(study::expected_cost(c.spec));
-    return study::run_study(cost, case_store(ctx, list), ctx.options, ctx.farm);
+    return study::run_study(cost, case_store(ctx, list, restarts), ctx.options, ctx.farm);
 }
 
 // The driver's round runner (study/adaptive_study.hpp): each case becomes an ordinary case of
@@ -310,6 +338,107 @@ int run_flutter(RunContext& ctx) {
     return cli::k_exit_ok;
 }
 
+// The round runner of a bifurcation study: each case an ordinary case of the study
+// (io::continuation_case: its id includes the case it continues), run from the checkpoint of
+// the case it continues; on the root each row gets the cycle measures of its record
+// (study::cycle_measures, read back from its file), which the driver hands to every rank.
+study::RoundRunner bifurcation_runner(RunContext& ctx, std::vector<io::StudyCase>& evaluations) {
+    const std::vector<std::string> keys = io::bifurcation_evaluation_keys(ctx.study);
+    return [&ctx, &evaluations, keys](std::span<const study::AdaptiveCase> cases,
+                                      std::size_t first) {
+        std::vector<io::StudyCase> list;
+        std::vector<std::string> restarts;
+        for (const study::AdaptiveCase& c : cases) {
+            restarts.push_back(c.restart_from ? evaluations[*c.restart_from].id : std::string());
+            list.push_back(
+                io::continuation_case(c.spec, first + list.size(), keys, restarts.back()));
+        }
+        if (ctx.root)
+            fmt::print("wakesweep run: bifurcation round: {} case{}\n", list.size(),
+                       list.size() == 1 ? "" : "s");
+        std::fflush(stdout);
+        study::StudyRunReport report = run_cases(ctx, list, &restarts);
+        evaluations.insert(evaluations.end(), list.begin(), list.end());
+        if (ctx.root)
+            for (std::size_t i = 0; i < report.rows.size(); ++i) {
+                std::optional<study::CaseResult>& row = report.rows[i];
+                if (!row || row->status == model::CaseStatus::interrupted) continue;
+                study::HistoryRecorder recorder;
+                try {
+                    io::replay_case_file((ctx.dir / "cases" / (list[i].id + ".h5")).string(),
+                                         recorder);
+                } catch (const std::exception&) {
+                    // no record (a failed case): NaN measures
+                }
+                row->measures = study::to_values(study::cycle_measures(recorder.histories()));
+            }
+        return study::RoundRun{report.rows, report.interrupted, report.failed};
+    };
+}
+
+// The root's lines about a bifurcation map.
+void print_bifurcation(const RunContext& ctx, const study::BifurcationStudy& client,
+                       const study::AdaptiveReport& run) {
+    const auto steps = client.steps();
+    const std::vector<std::string> names = client.branch_names();
+    for (std::size_t p = 0; p < steps.size(); ++p)
+        for (std::size_t b = 0; b < names.size(); ++b) {
+            std::string line;
+            for (const study::BifurcationStep& st : steps[p][b])
+                line += fmt::format(
+                    "{}{:.5g}: {}{}", line.empty() ? "" : ", ", st.parameter, to_string(st.status),
+                    st.status == study::BifurcationStatus::lco ||
+                            st.status == study::BifurcationStatus::aperiodic
+                        ? fmt::format(" {:.3g} deg", st.measures.alpha_amplitude_deg)
+                        : std::string());
+            fmt::print("wakesweep run: point {} {}: {}\n", p, names[b], line);
+        }
+    fmt::print("wakesweep run: {} cases in {} round{}; index {} (group bifurcation), {} and {}\n",
+               run.evaluations.size(), run.rounds, run.rounds == 1 ? "" : "s",
+               (ctx.dir / "study.h5").string(), (ctx.dir / "summary.csv").string(),
+               (ctx.dir / "bifurcation.csv").string());
+    if (run.interrupted)
+        fmt::print("wakesweep run: stopped before the map ended; run the same command again to "
+                   "resume\n");
+    std::fflush(stdout);
+}
+
+// The bifurcation continuation (study::BifurcationStudy on the adaptive-study driver), then the
+// index with the map. Collective under MPI.
+int run_bifurcation(RunContext& ctx) {
+    const io::Study& s = ctx.study;
+    study::BifurcationStudy client(s.bifurcation_specs, *s.bifurcation);
+    std::vector<io::StudyCase> evaluations;
+    study::AdaptiveOptions adaptive;
+    adaptive.farm = ctx.farm;
+    adaptive.max_rounds = client.max_rounds();
+    const study::AdaptiveReport run =
+        study::run_adaptive(client, bifurcation_runner(ctx, evaluations), adaptive);
+    bool index_failed = false;
+    if (ctx.root) {
+        io::Study index = s;
+        index.swept_keys = io::bifurcation_evaluation_keys(s);
+        index.cases = evaluations;
+        io::BifurcationIndex map{&s, client.branch_names(), client.steps(), &evaluations, {}};
+        for (const std::vector<model::CaseSpec>& point : s.bifurcation_specs) {
+            map.linear.emplace_back();
+            for (const model::CaseSpec& spec : point)
+                map.linear.back().push_back(study::point_linear_reference(spec));
+        }
+        try {
+            io::write_study_index(ctx.dir.string(), index, run.rows, nullptr, &map);
+        } catch (const std::exception& e) {
+            fmt::print(stderr, "wakesweep run: cannot write the index: {}\n", e.what());
+            index_failed = true;
+        }
+        print_bifurcation(ctx, client, run);
+    }
+    if (ctx.distributed) index_failed = !ctx.farm->broadcast(index_failed ? "1" : "").empty();
+    if (run.interrupted) return cli::k_exit_interrupted;
+    if (run.failed > 0 || index_failed) return cli::k_exit_failed;
+    return cli::k_exit_ok;
+}
+
 // The root's lines at the end of an ordinary study.
 void print_study(const RunContext& ctx, const study::StudyRunReport& report, double wall,
                  bool index_failed) {
@@ -378,7 +507,14 @@ int run_plain(RunContext& ctx) {
 void print_start(const RunContext& ctx) {
     const io::Study& s = ctx.study;
     const int ranks = ctx.distributed ? ctx.farm->size() : 1;
-    if (s.flutter)
+    if (s.bifurcation)
+        fmt::print("wakesweep run: bifurcation study {} ({} point{}, {} over {} values, {}) into "
+                   "{} with {} rank{} x {} thread{}\n",
+                   s.name, s.cases.size(), s.cases.size() == 1 ? "" : "s", s.bifurcation->parameter,
+                   s.bifurcation->values.size(), study::to_string(s.bifurcation->direction),
+                   ctx.dir.string(), ranks, ctx.distributed ? "s" : "", ctx.jobs,
+                   ctx.jobs == 1 ? "" : "s");
+    else if (s.flutter)
         fmt::print("wakesweep run: flutter study {} ({} boundary point{}, flow.u_inf in "
                    "[{}, {}] m/s, tolerance {}) into {} with {} rank{} x {} thread{}\n",
                    s.name, s.cases.size(), s.cases.size() == 1 ? "" : "s", s.flutter->speed_min,
@@ -424,10 +560,12 @@ std::optional<int> load_inputs(const RunArgs& args, bool root, io::Study& s, stu
         if (root) fmt::print(stderr, "wakesweep run: --shard: {}\n", e.what());
         return cli::k_exit_bad_input;
     }
-    if (s.flutter && shard.count > 1) {
+    if ((s.flutter || s.bifurcation) && shard.count > 1) {
         if (root)
-            fmt::print(stderr, "wakesweep run: --shard: a flutter study cannot be sharded (each "
-                               "round needs the one before); run it on MPI ranks instead\n");
+            fmt::print(stderr,
+                       "wakesweep run: --shard: a {} study cannot be sharded (each "
+                       "round needs the one before); run it on MPI ranks instead\n",
+                       s.flutter ? "flutter" : "bifurcation");
         return cli::k_exit_bad_input;
     }
     return std::nullopt;
@@ -482,6 +620,7 @@ int run_command(const RunArgs& args) {
                        {},   {}};
         set_options(ctx);
         if (root) print_start(ctx);
+        if (s.bifurcation) return run_bifurcation(ctx);
         return s.flutter ? run_flutter(ctx) : run_plain(ctx);
     } catch (const std::exception& e) {
         if (distributed) {

@@ -59,7 +59,8 @@ bool resumable_case_file(const std::string& path, const std::string& hash,
 
 study::CaseResult run_study_case(const model::CaseSpec& spec, const std::string& path,
                                  const StudyCaseLabel& label, const std::atomic<bool>* stop,
-                                 bool durable, bool resume) {
+                                 bool durable, bool resume, const model::Checkpoint* restart,
+                                 const std::string& restart_from) {
     study::CaseResult result;
     result.index = label.index;
     // Decided before the writer exists; the interrupted file stays at `path` until the rename
@@ -86,6 +87,8 @@ study::CaseResult run_study_case(const model::CaseSpec& spec, const std::string&
             replay_case_file(path, tee);
             resumed_from = read_checkpoint(path);
             simulation.restart_from(resumed_from);
+        } else if (restart != nullptr) {
+            simulation.restart_from(*restart);
         }
         outcome = simulation.run(tee, stop);
         writer->set_checkpoint(simulation.checkpoint());
@@ -126,6 +129,11 @@ study::CaseResult run_study_case(const model::CaseSpec& spec, const std::string&
         study::visit_metrics(result.metrics, [&](const study::MetricInfo& m, double value) {
             meta.attributes.emplace_back(std::string("metrics.") + m.name, value);
         });
+        if (restart != nullptr) { // the state it continued (a continuation step)
+            meta.attributes.emplace_back("restart.from", restart_from);
+            meta.attributes.emplace_back("restart.time", restart->time);
+            meta.attributes.emplace_back("restart.step", static_cast<double>(restart->step));
+        }
         if (resuming) { // where this run took the case over (the datasets are the same)
             meta.attributes.emplace_back("resume.step", static_cast<double>(resumed_from.step));
             meta.attributes.emplace_back("resume.time", resumed_from.time);

@@ -183,6 +183,13 @@ class SweepReader {
     const std::vector<std::string>& factor_lines() const { return m_lines; }
     const std::map<std::string, YAML::Mark>& swept_at() const { return m_swept_at; }
 
+    // The values of the bifurcation's continuation parameter `key` (a list or a generator at
+    // `values`, whose place in the document is `where`), added to values().
+    std::vector<std::size_t> parameter_values(const Entry& values, const std::string& key,
+                                              const Path& where) {
+        return read_values(Entry{key, values.key, values.value}, where);
+    }
+
   private:
     // A swept key: a case key that defines the case, swept once in the whole sweep.
     void check_key(const Entry& e) {
@@ -653,6 +660,103 @@ void prepare_flutter_point(model::CaseSpec& spec, const study::FlutterSettings& 
         std::min(spec.solver.divergence.max_alpha_deg, flutter.max_alpha_deg);
 }
 
+// The `bifurcation:` block without its values (grammar in study_config.hpp); the parameter is
+// checked against the sweep in read_bifurcation_values.
+study::BifurcationSettings read_bifurcation(const Entry& block, const std::string& file) {
+    const std::string expected =
+        "{parameter: KEY, values: VALUES, direction: up|down|up_down, settle: {cycles: N, "
+        "tolerance: REL, max_time: T}, perturbation: {alpha_deg: DEG}}";
+    if (!block.value.IsMap())
+        fail(file, block.value.IsNull() ? block.key.Mark() : block.value.Mark(),
+             fmt::format("bifurcation must be a map, got {}", describe(block.value)), expected);
+    const std::vector<Entry> items =
+        entries(block.value, file, "bifurcation",
+                {"parameter", "values", "direction", "settle", "perturbation"});
+    study::BifurcationSettings b;
+    for (const char* required : {"parameter", "values", "settle"})
+        if (find(items, required) == nullptr)
+            fail(file, block.key.Mark(), fmt::format("the bifurcation block has no {}", required),
+                 expected);
+    const Entry* parameter = find(items, "parameter");
+    b.parameter = string_value(parameter->value, file, "bifurcation.parameter");
+    if (!is_case_key(b.parameter) || !study::is_identity_key(b.parameter) ||
+        b.parameter == "solver.t_end" || b.parameter.starts_with("motion.initial."))
+        fail(file, parameter->value.Mark(),
+             fmt::format("bifurcation.parameter '{}' is not a case key the continuation can "
+                         "vary{}",
+                         b.parameter,
+                         detail::did_you_mean(closest_case_key(b.parameter).value_or(""))),
+             "a dotted case key that defines the case, e.g. flow.u_inf (not solver.t_end or "
+             "motion.initial.*, which the continuation sets)");
+    if (const Entry* d = find(items, "direction")) {
+        const std::string text = string_value(d->value, file, "bifurcation.direction");
+        if (text == "up")
+            b.direction = study::BifurcationDirection::up;
+        else if (text == "down")
+            b.direction = study::BifurcationDirection::down;
+        else if (text == "up_down")
+            b.direction = study::BifurcationDirection::up_down;
+        else
+            fail(file, d->value.Mark(),
+                 fmt::format("bifurcation.direction must be up, down or up_down, got '{}'", text),
+                 "up, down or up_down");
+    }
+    const Entry* settle = find(items, "settle");
+    if (!settle->value.IsMap())
+        fail(file, settle->value.IsNull() ? settle->key.Mark() : settle->value.Mark(),
+             fmt::format("bifurcation.settle must be a map, got {}", describe(settle->value)),
+             "{cycles: N, tolerance: REL, max_time: T}");
+    const std::vector<Entry> st = entries(settle->value, file, "bifurcation.settle",
+                                          {"cycles", "tolerance", "max_time", "floor_deg"});
+    const Entry* max_time = find(st, "max_time");
+    if (max_time == nullptr)
+        fail(file, settle->key.Mark(), "bifurcation.settle has no max_time",
+             "the simulated time one parameter value may take at most [s], e.g. max_time: 40.0");
+    for (const Entry& e : st) {
+        const std::string what = "bifurcation.settle." + e.name;
+        if (e.name == "cycles") {
+            b.cycles = static_cast<std::size_t>(integer_value(e.value, file, what, 1));
+            if (b.cycles > 10000)
+                fail(file, e.value.Mark(),
+                     fmt::format("{} must be <= 10000, got {}", what, b.cycles),
+                     "a number of periods per segment, e.g. 10");
+            continue;
+        }
+        const double v = real_value(e.value, file, what);
+        const bool bad = e.name == "tolerance" ? !(v > 0.0 && v < 1.0) : !(v > 0.0);
+        if (bad)
+            fail(file, e.value.Mark(),
+                 fmt::format("{} must be {}, got {}", what,
+                             e.name == "tolerance" ? "in (0, 1)" : "> 0", e.value.Scalar()),
+                 e.name == "tolerance" ? "a relative amplitude change, e.g. 0.005"
+                                       : "a positive number");
+        if (e.name == "tolerance") b.tolerance = v;
+        if (e.name == "max_time") b.max_time = v;
+        if (e.name == "floor_deg") b.floor_deg = v;
+    }
+    if (const Entry* pert = find(items, "perturbation")) {
+        if (!pert->value.IsMap())
+            fail(file, pert->value.IsNull() ? pert->key.Mark() : pert->value.Mark(),
+                 fmt::format("bifurcation.perturbation must be a map, got {}",
+                             describe(pert->value)),
+                 "{alpha_deg: DEG, Hz: M, ...}: added to motion.initial of a branch's first case");
+        for (const Entry& e :
+             entries(pert->value, file, "bifurcation.perturbation",
+                     {"alpha_deg", "Hz", "Hx", "alpha_dot_deg", "Hz_dot", "Hx_dot"})) {
+            const double v = real_value(e.value, file, "bifurcation.perturbation." + e.name);
+            model::InitialSpec& i = b.perturbation;
+            double* field = e.name == "alpha_deg"       ? &i.alpha_deg
+                            : e.name == "Hz"            ? &i.Hz
+                            : e.name == "Hx"            ? &i.Hx
+                            : e.name == "alpha_dot_deg" ? &i.alpha_dot_deg
+                            : e.name == "Hz_dot"        ? &i.Hz_dot
+                                                        : &i.Hx_dot;
+            *field = v;
+        }
+    }
+    return b;
+}
+
 // The `limits:` block (StudyLimits).
 StudyLimits read_limits(const Entry& block, const std::string& file) {
     const std::string expected = "{max_steps: N, max_case_memory_mb: MB, max_cases: N}";
@@ -800,6 +904,7 @@ struct StudyParts {
     const Entry* base = nullptr;
     const Entry* sweep = nullptr;
     const Entry* flutter = nullptr;
+    const Entry* bifurcation = nullptr;
     YAML::Mark count_mark; // where an error about the cases as a whole points
 };
 
@@ -888,6 +993,8 @@ std::string resolved_study_yaml(const Study& study, const StudyParts& parts,
         "study:\n" + indent(meta.c_str(), 2) + "base:\n" + indent(base_text, 2);
     if (parts.sweep != nullptr) out += "sweep:\n" + indent(emit(parts.sweep->value), 2);
     if (parts.flutter != nullptr) out += "flutter:\n" + indent(emit(parts.flutter->value), 2);
+    if (parts.bifurcation != nullptr)
+        out += "bifurcation:\n" + indent(emit(parts.bifurcation->value), 2);
     return out;
 }
 
@@ -938,28 +1045,102 @@ void check_new_id(std::unordered_map<std::string, std::size_t>& by_id, const Stu
     }
 }
 
+// The values of the bifurcation's parameter (SweepReader::parameter_values), checked (numbers,
+// distinct, the parameter not swept) and sorted increasing into `b.values`; their value refs in
+// that order.
+std::vector<std::size_t> bifurcation_values(SweepReader& reader, study::BifurcationSettings& b,
+                                            const Entry& block, const std::string& filename) {
+    const std::vector<Entry> items = entries(block.value, filename, "bifurcation", {});
+    const Entry* values = find(items, "values");
+    if (const auto at = reader.swept_at().find(b.parameter); at != reader.swept_at().end())
+        fail(filename, find(items, "parameter")->value.Mark(),
+             fmt::format("bifurcation.parameter '{}' is also swept (at {})", b.parameter,
+                         position(at->second)),
+             "the continuation parameter only in the bifurcation block");
+    std::vector<std::size_t> refs = reader.parameter_values(
+        *values, b.parameter, Path{std::string("bifurcation"), std::string("values")});
+    std::vector<std::pair<double, std::size_t>> sorted;
+    for (const std::size_t r : refs) {
+        const ValueRef& v = reader.values()[r];
+        const YAML::Mark at = v.path.empty() ? v.origin : v.node.Mark();
+        double x = 0.0;
+        try {
+            x = real_value(v.node, filename, "a value of bifurcation.values");
+        } catch (const InputError& e) {
+            throw InputError(filename, at.is_null() ? 0 : at.line + 1,
+                             at.is_null() ? 0 : at.column + 1, e.problem(), e.expected());
+        }
+        for (const auto& [y, other] : sorted)
+            if (y == x)
+                fail(filename, at, fmt::format("bifurcation.values has {} twice", v.node.Scalar()),
+                     "distinct values");
+        sorted.emplace_back(x, r);
+    }
+    std::sort(sorted.begin(), sorted.end());
+    refs.clear();
+    b.values.clear();
+    for (const auto& [x, r] : sorted) {
+        b.values.push_back(x);
+        refs.push_back(r);
+    }
+    return refs;
+}
+
+// Point k of a bifurcation study at each value of its parameter: the case of the sweep's
+// settings plus the parameter, parsed (errors located), aeroelastic.
+std::vector<model::CaseSpec>
+bifurcation_point(const std::string& text, const std::string& filename, std::size_t k,
+                  const std::vector<study::Setting>& settings, const std::vector<ValueRef>& values,
+                  const std::vector<std::size_t>& refs, const Entry& block) {
+    const std::vector<Entry> items = entries(block.value, filename, "bifurcation", {});
+    const std::string parameter = find(items, "parameter")->value.Scalar();
+    std::vector<model::CaseSpec> out;
+    for (const std::size_t r : refs) {
+        std::vector<study::Setting> with = settings;
+        with.push_back(study::Setting{parameter, r});
+        const YAML::Node tree = case_tree(text, filename, with, values);
+        model::CaseSpec spec = parse_sweep_case(tree, filename, k, with, values);
+        if (spec.motion.type != model::MotionType::aeroelastic)
+            fail(filename, block.key.Mark(),
+                 fmt::format("a bifurcation map needs an aeroelastic case, got motion.type "
+                             "prescribed (case #{} of the sweep)",
+                             k),
+                 "base with motion.type: aeroelastic");
+        out.push_back(std::move(spec));
+    }
+    return out;
+}
+
 } // namespace
 
 Study parse_study_text(const std::string& text, const std::string& filename,
                        const StudyLoadOptions& options) {
     const YAML::Node root = study_root(text, filename);
     const std::vector<Entry> top =
-        entries(root, filename, "the study file", {"study", "base", "sweep", "flutter", "limits"});
+        entries(root, filename, "the study file",
+                {"study", "base", "sweep", "flutter", "bifurcation", "limits"});
     Study study;
     study.file = filename;
     study.name = std::filesystem::path(filename).stem().string();
     if (const Entry* meta = find(top, "study")) read_study_block(*meta, filename, study);
     if (const Entry* limits = find(top, "limits")) study.limits = read_limits(*limits, filename);
-    StudyParts parts{find(top, "base"), find(top, "sweep"), find(top, "flutter"), root.Mark()};
+    StudyParts parts{find(top, "base"), find(top, "sweep"), find(top, "flutter"),
+                     find(top, "bifurcation"), root.Mark()};
+    if (parts.flutter != nullptr && parts.bifurcation != nullptr)
+        fail(filename, parts.bifurcation->key.Mark(),
+             "a study has either a flutter block or a bifurcation block, not both",
+             "one study per kind");
     if (parts.base != nullptr && !parts.base->value.IsNull() && !parts.base->value.IsMap())
         fail(filename, parts.base->value.Mark(),
              fmt::format("base must be a case (a map), got {}", describe(parts.base->value)),
              "a map with the keys of a case file");
-    if (parts.sweep == nullptr && parts.flutter == nullptr)
+    if (parts.sweep == nullptr && parts.flutter == nullptr && parts.bifurcation == nullptr)
         fail(filename, root.Mark(), "the study has no sweep",
              "a 'sweep:' map with at least one of grid, zip, list, lhs (or a 'flutter:' block)");
     if (parts.sweep != nullptr) parts.count_mark = parts.sweep->key.Mark();
     if (parts.flutter != nullptr) study.flutter = read_flutter(*parts.flutter, filename);
+    if (parts.bifurcation != nullptr)
+        study.bifurcation = read_bifurcation(*parts.bifurcation, filename);
 
     SweepReader reader(filename, study.seed);
     if (parts.sweep != nullptr) reader.read(parts.sweep->key, parts.sweep->value);
@@ -975,6 +1156,13 @@ Study parse_study_text(const std::string& text, const std::string& filename,
                  "the other parameters in the sweep; the speed range in flutter.speed");
     }
 
+    std::vector<std::size_t> parameter_refs; // the bifurcation's values, increasing
+    if (study.bifurcation) {
+        parameter_refs =
+            bifurcation_values(reader, *study.bifurcation, *parts.bifurcation, filename);
+        if (parts.base != nullptr)
+            check_overridden(parts.base->value, {study.bifurcation->parameter}, filename);
+    }
     study.swept_keys = reader.swept_keys();
     study.factors = reader.factor_lines();
     if (!options.on_case) study.cases.reserve(count);
@@ -993,6 +1181,9 @@ Study parse_study_text(const std::string& text, const std::string& filename,
                                       ? fmt::format(" (case #{} of the sweep: {})", k,
                                                     settings_text(settings, values))
                                       : std::string());
+        if (study.bifurcation)
+            study.bifurcation_specs.push_back(bifurcation_point(
+                text, filename, k, settings, reader.values(), parameter_refs, *parts.bifurcation));
         if (!options.ignore_limits)
             check_limits(c.spec, study.limits, filename, base, settings, values, parts.count_mark,
                          k);
@@ -1018,6 +1209,24 @@ StudyCase evaluation_case(const model::CaseSpec& spec, std::size_t index,
     c.id = study::case_hash(canonical_parameters(c.spec));
     c.swept = swept_values(c.spec, keys);
     return c;
+}
+
+StudyCase continuation_case(const model::CaseSpec& spec, std::size_t index,
+                            const std::vector<std::string>& keys, const std::string& restart_id) {
+    StudyCase c = evaluation_case(spec, index, keys);
+    if (!restart_id.empty()) {
+        Parameters parameters = canonical_parameters(spec);
+        parameters.emplace_back("restart.from", restart_id);
+        c.id = study::case_hash(parameters);
+    }
+    return c;
+}
+
+std::vector<std::string> bifurcation_evaluation_keys(const Study& study) {
+    std::vector<std::string> keys = study.swept_keys;
+    if (study.bifurcation) keys.push_back(study.bifurcation->parameter);
+    keys.emplace_back("solver.t_end");
+    return keys;
 }
 
 StudyCase flutter_evaluation(const Study& study, std::size_t point, double speed,

@@ -262,8 +262,214 @@ void write_table(const hdf5::Location& where, const std::string& dimension_name,
         if (c.name != dimension_name) write_column(where, c).attach_scale(dimension, 0);
 }
 
+// ---------------------------------------------------------------------------------------------
+// The bifurcation map: variables on (point, branch, step)
+// ---------------------------------------------------------------------------------------------
+
+// A variable of the map: a Column holding point-major [point][branch][step] values.
+struct MapShape {
+    std::size_t points = 0, branches = 0, steps = 0;
+    std::size_t size() const { return points * branches * steps; }
+};
+
+// Writes `c` as a 3-D dataset on the dimensions (point, branch, step), netCDF-4 style.
+void write_map_variable(const hdf5::Location& where, const Column& c, const MapShape& shape,
+                        const hdf5::DataSet (&scales)[3]) {
+    const std::string path = where.path() + "/" + c.name;
+    const hsize_t dims[3] = {shape.points, shape.branches, shape.steps};
+    const hdf5::Handle space(check_id(H5Screate_simple(3, dims, nullptr), "H5Screate_simple", path),
+                             H5Sclose);
+    const hdf5::Handle dcpl(check_id(H5Pcreate(H5P_DATASET_CREATE), "H5Pcreate", path), H5Pclose);
+    check(H5Pset_attr_creation_order(dcpl.id(), H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED),
+          "H5Pset_attr_creation_order", path);
+    check(H5Pset_obj_track_times(dcpl.id(), false), "H5Pset_obj_track_times", path);
+    hid_t file_type = H5T_IEEE_F64LE, mem_type = H5T_NATIVE_DOUBLE;
+    hdf5::Handle text_type;
+    std::vector<const char*> pointers;
+    const void* data = c.reals.data();
+    if (c.kind == Column::Kind::integer) {
+        file_type = H5T_STD_I64LE, mem_type = H5T_NATIVE_INT64, data = c.integers.data();
+    } else if (c.kind == Column::Kind::text) {
+        text_type = hdf5::Handle(check_id(H5Tcopy(H5T_C_S1), "H5Tcopy", path), H5Tclose);
+        check(H5Tset_size(text_type.id(), H5T_VARIABLE), "H5Tset_size", path);
+        check(H5Tset_cset(text_type.id(), H5T_CSET_UTF8), "H5Tset_cset", path);
+        file_type = mem_type = text_type.id();
+        for (const std::string& t : c.texts) pointers.push_back(t.c_str());
+        data = pointers.data();
+    }
+    {
+        const hdf5::Handle dataset(
+            check_id(H5Dcreate2(where.id(), c.name.c_str(), file_type, space.id(), H5P_DEFAULT,
+                                dcpl.id(), H5P_DEFAULT),
+                     "H5Dcreate2", path),
+            H5Dclose);
+        if (shape.size() > 0)
+            check(H5Dwrite(dataset.id(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "H5Dwrite",
+                  path);
+    }
+    const hdf5::DataSet d = where.open_dataset(c.name);
+    if (!c.units.empty()) d.set_attribute("units", c.units);
+    d.set_attribute("long_name", c.long_name);
+    for (unsigned k = 0; k < 3; ++k) d.attach_scale(scales[k], k);
+}
+
+// The index of a step's parameter value among the study's values (they are the same doubles).
+std::size_t value_index(const study::BifurcationSettings& b, double parameter) {
+    for (std::size_t v = 0; v < b.values.size(); ++v)
+        if (b.values[v] == parameter) return v;
+    return 0;
+}
+
+// The map's 3-D variables, point-major, in their order.
+std::vector<Column> map_columns(const BifurcationIndex& m, const MapShape& shape) {
+    const study::BifurcationSettings& settings = *m.points->bifurcation;
+    Column parameter =
+        real_column("parameter", "",
+                    settings.parameter + ": the continuation parameter (units as its key in "
+                                         "docs/case-file.md)");
+    Column status = text_column(
+        "status", "decayed | lco | diverged | not_settled | aperiodic | failed | pending");
+    Column case_id = text_column("case_id", "the step's last case: cases/<case_id>.h5");
+    Column aa = real_column("alpha_amplitude_deg", "deg",
+                            "half peak-to-peak of alpha over the last (settled) segment");
+    Column am = real_column("alpha_mean_deg", "deg", "time mean of alpha over the last segment");
+    Column za = real_column("Hz_amplitude", "m", "half peak-to-peak of Hz over the last segment");
+    Column zm = real_column("Hz_mean", "m", "time mean of Hz over the last segment");
+    Column f = real_column("frequency_hz", "Hz",
+                           "frequency of alpha over the last segment (crossings of its mean)");
+    Column spread = real_column("cycle_spread", "1",
+                                "spread of the single cycles' amplitudes over the amplitude");
+    Column segments = integer_column("segments", "1", "cases run for this step");
+    Column time = real_column("settle_time", "s", "simulated time of this step");
+    Column message = text_column("message", "the last case's message");
+    Column lco = real_column("linear_lco_amplitude_deg", "deg",
+                             "describing function: stable LCO amplitude at this value "
+                             "(linear.lco_amplitude_deg)");
+    Column lcof = real_column("linear_lco_frequency_hz", "Hz",
+                              "describing function: its frequency (linear.lco_frequency_hz)");
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    for (std::size_t p = 0; p < shape.points; ++p)
+        for (std::size_t b = 0; b < shape.branches; ++b)
+            for (std::size_t k = 0; k < shape.steps; ++k) {
+                const study::BifurcationStep& st = m.steps[p][b][k];
+                const model::LinearReference& lin =
+                    m.linear[p][value_index(settings, st.parameter)];
+                parameter.reals.push_back(st.parameter);
+                status.texts.push_back(study::to_string(st.status));
+                case_id.texts.push_back(st.evaluation && m.evaluations != nullptr &&
+                                                *st.evaluation < m.evaluations->size()
+                                            ? (*m.evaluations)[*st.evaluation].id
+                                            : std::string());
+                const bool measured = st.status != study::BifurcationStatus::pending;
+                aa.reals.push_back(measured ? st.measures.alpha_amplitude_deg : nan);
+                am.reals.push_back(measured ? st.measures.alpha_mean_deg : nan);
+                za.reals.push_back(measured ? st.measures.Hz_amplitude : nan);
+                zm.reals.push_back(measured ? st.measures.Hz_mean : nan);
+                f.reals.push_back(measured ? st.measures.frequency_hz : nan);
+                spread.reals.push_back(measured ? st.measures.cycle_spread : nan);
+                segments.integers.push_back(static_cast<std::int64_t>(st.segments));
+                time.reals.push_back(st.settle_time);
+                message.texts.push_back(st.message);
+                lco.reals.push_back(lin.lco_amplitude_deg);
+                lcof.reals.push_back(lin.lco_frequency_hz);
+            }
+    std::vector<Column> out;
+    for (Column* c : {&parameter, &status, &case_id, &aa, &am, &za, &zm, &f, &spread, &segments,
+                      &time, &message, &lco, &lcof})
+        out.push_back(std::move(*c));
+    return out;
+}
+
+// The map's variables on `point` alone: the point, its id, the swept keys, linear theory.
+std::vector<Column> map_point_columns(const BifurcationIndex& m) {
+    const Study& s = *m.points;
+    std::vector<Column> out;
+    Column point = integer_column("point", "1", "point of the sweep: its case's index");
+    Column id = text_column("id", "id of the point's case (without the continuation)");
+    Column lf = real_column("linear_flutter_speed_p", "m/s",
+                            "flutter speed of the point's section, exact p method (at the "
+                            "first parameter value)");
+    Column lfk = real_column("linear_flutter_speed_pk", "m/s",
+                             "flutter speed of the point's section, p-k method");
+    Column ld = real_column("linear_divergence_speed", "m/s",
+                            "static divergence speed of the point's section (linear theory)");
+    for (std::size_t p = 0; p < s.cases.size(); ++p) {
+        point.integers.push_back(static_cast<std::int64_t>(s.cases[p].index));
+        id.texts.push_back(s.cases[p].id);
+        const model::LinearReference& lin = m.linear[p].front();
+        lf.reals.push_back(lin.flutter_speed_p);
+        lfk.reals.push_back(lin.flutter_speed_pk);
+        ld.reals.push_back(lin.divergence_speed);
+    }
+    out.push_back(std::move(point));
+    out.push_back(std::move(id));
+    swept_columns(s, out);
+    out.push_back(std::move(lf));
+    out.push_back(std::move(lfk));
+    out.push_back(std::move(ld));
+    return out;
+}
+
+MapShape map_shape(const BifurcationIndex& m) {
+    return {m.points->cases.size(), m.branches.size(), m.points->bifurcation->values.size()};
+}
+
+void write_bifurcation_group(const hdf5::Location& file, const BifurcationIndex& m) {
+    const MapShape shape = map_shape(m);
+    const hdf5::Group group = file.create_group("bifurcation");
+    group.set_attribute("title", "bifurcation map: one entry per point, branch and step");
+    group.set_attribute("parameter", m.points->bifurcation->parameter);
+    group.set_attribute("direction", study::to_string(m.points->bifurcation->direction));
+    write_table(group, "point", shape.points, map_point_columns(m));
+    Column branch = integer_column("branch", "1", "branch: 0 = the first of branch_direction");
+    Column direction = text_column("branch_direction", "up (increasing values) | down");
+    for (std::size_t b = 0; b < shape.branches; ++b) {
+        branch.integers.push_back(static_cast<std::int64_t>(b));
+        direction.texts.push_back(m.branches[b]);
+    }
+    write_table(group, "branch", shape.branches, {branch, direction});
+    Column step = integer_column("step", "1", "position along the branch (its order of values)");
+    for (std::size_t k = 0; k < shape.steps; ++k)
+        step.integers.push_back(static_cast<std::int64_t>(k));
+    write_table(group, "step", shape.steps, {step});
+    const hdf5::DataSet scales[3] = {group.open_dataset("point"), group.open_dataset("branch"),
+                                     group.open_dataset("step")};
+    for (const Column& c : map_columns(m, shape)) write_map_variable(group, c, shape, scales);
+}
+
+// DIR/bifurcation.csv: one row per point, branch and step (point-major).
+std::vector<Column> map_csv_columns(const BifurcationIndex& m) {
+    const MapShape shape = map_shape(m);
+    const std::vector<Column> per_point = map_point_columns(m);
+    std::vector<Column> out;
+    for (const Column& c : per_point) {
+        Column e = c;
+        e.reals.clear(), e.integers.clear(), e.texts.clear();
+        for (std::size_t p = 0; p < shape.points; ++p)
+            for (std::size_t i = 0; i < shape.branches * shape.steps; ++i) {
+                if (!c.reals.empty()) e.reals.push_back(c.reals[p]);
+                if (!c.integers.empty()) e.integers.push_back(c.integers[p]);
+                if (!c.texts.empty()) e.texts.push_back(c.texts[p]);
+            }
+        out.push_back(std::move(e));
+    }
+    Column branch = text_column("branch", "up | down");
+    Column step = integer_column("step", "1", "position along the branch");
+    for (std::size_t p = 0; p < shape.points; ++p)
+        for (std::size_t b = 0; b < shape.branches; ++b)
+            for (std::size_t k = 0; k < shape.steps; ++k) {
+                branch.texts.push_back(m.branches[b]);
+                step.integers.push_back(static_cast<std::int64_t>(k));
+            }
+    out.push_back(std::move(branch));
+    out.push_back(std::move(step));
+    for (Column& c : map_columns(m, shape)) out.push_back(std::move(c));
+    return out;
+}
+
 void write_h5(const std::string& path, const Study& s, const std::vector<Column>& cols,
-              const std::vector<Column>* flutter, std::size_t points) {
+              const std::vector<Column>* flutter, std::size_t points,
+              const BifurcationIndex* bifurcation) {
     hdf5::File file = hdf5::File::create(path);
     file.set_attribute("title", "wakesweep study index: one row per case");
     file.set_attribute("study", s.name);
@@ -281,6 +487,7 @@ void write_h5(const std::string& path, const Study& s, const std::vector<Column>
         group.set_attribute("title", "flutter boundary: one row per point of the sweep");
         write_table(group, "point", points, *flutter);
     }
+    if (bifurcation != nullptr) write_bifurcation_group(file, *bifurcation);
     file.close();
 }
 
@@ -336,7 +543,7 @@ void write_csv(const std::string& path, const std::vector<Column>& cols, std::si
 
 void write_study_index(const std::string& directory, const Study& study,
                        const std::vector<std::optional<study::CaseResult>>& rows,
-                       const FlutterIndex* flutter) {
+                       const FlutterIndex* flutter, const BifurcationIndex* bifurcation) {
     if (rows.size() != study.cases.size())
         throw std::invalid_argument("write_study_index: one row per case expected");
     if (flutter != nullptr && (flutter->points == nullptr ||
@@ -344,6 +551,13 @@ void write_study_index(const std::string& directory, const Study& study,
                                flutter->linear.size() != flutter->points->cases.size()))
         throw std::invalid_argument(
             "write_study_index: one boundary and one linear reference per flutter point expected");
+    if (bifurcation != nullptr &&
+        (bifurcation->points == nullptr || !bifurcation->points->bifurcation ||
+         bifurcation->steps.size() != bifurcation->points->cases.size() ||
+         bifurcation->linear.size() != bifurcation->points->cases.size()))
+        throw std::invalid_argument(
+            "write_study_index: the steps and linear references of every bifurcation point "
+            "expected");
     const std::vector<Column> cols = columns(study, rows);
     std::vector<Column> flutter_cols;
     if (flutter != nullptr) flutter_cols = flutter_columns(*flutter);
@@ -354,9 +568,16 @@ void write_study_index(const std::string& directory, const Study& study,
     const std::string h5_part = unique_part(h5);
     const std::string csv_part = unique_part(csv);
     const std::string flutter_part = unique_part(flutter_csv);
+    const std::string map_csv = (dir / "bifurcation.csv").string();
+    const std::string map_part = unique_part(map_csv);
     try {
         write_h5(h5_part, study, cols, flutter != nullptr ? &flutter_cols : nullptr,
-                 flutter != nullptr ? flutter->boundaries.size() : 0);
+                 flutter != nullptr ? flutter->boundaries.size() : 0, bifurcation);
+        if (bifurcation != nullptr) {
+            const MapShape shape = map_shape(*bifurcation);
+            write_csv(map_part, map_csv_columns(*bifurcation), shape.size());
+            std::filesystem::rename(map_part, map_csv);
+        }
         write_csv(csv_part, cols, study.cases.size());
         if (flutter != nullptr) write_csv(flutter_part, flutter_cols, flutter->boundaries.size());
         std::filesystem::rename(h5_part, h5);
@@ -367,6 +588,7 @@ void write_study_index(const std::string& directory, const Study& study,
         std::filesystem::remove(h5_part, ignored);
         std::filesystem::remove(csv_part, ignored);
         std::filesystem::remove(flutter_part, ignored);
+        std::filesystem::remove(map_part, ignored);
         throw;
     }
 }

@@ -82,6 +82,8 @@ std::string encode_rows(std::span<const std::optional<CaseResult>> rows) {
         put(out, static_cast<std::uint64_t>(r->message.size()));
         out += r->message;
         visit_metrics(r->metrics, [&](const MetricInfo&, double value) { put(out, value); });
+        put(out, static_cast<std::uint64_t>(r->measures.size()));
+        for (const double value : r->measures) put(out, value);
     }
     return out;
 }
@@ -99,6 +101,8 @@ std::vector<std::optional<CaseResult>> decode_rows(const std::string& bytes) {
         r.message = in.get_string(static_cast<std::size_t>(in.get<std::uint64_t>()));
         visit_metrics(r.metrics,
                       [&](const MetricInfo&, double& value) { value = in.get<double>(); });
+        r.measures.resize(static_cast<std::size_t>(in.get<std::uint64_t>()));
+        for (double& value : r.measures) value = in.get<double>();
         row = std::move(r);
     }
     if (!in.at_end()) throw std::runtime_error("decode_rows: trailing bytes");

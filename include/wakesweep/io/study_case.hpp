@@ -11,6 +11,7 @@
 // So the index can be rebuilt from the case files alone.
 
 #include "wakesweep/model/case_spec.hpp"
+#include "wakesweep/model/checkpoint.hpp"
 #include "wakesweep/study/scheduler.hpp"
 
 #include <atomic>
@@ -32,10 +33,14 @@ struct StudyCaseLabel {
 // resume: when `path` holds this case interrupted (resumable_case_file), the run continues
 // from its checkpoint, its histories and snapshots copied first, so that the file ends as the
 // uninterrupted run's; otherwise (or resume false: --force) it runs from t = 0.
+// restart: continue from this state (a continuation step of an adaptive study; the caller has
+// checked model::restart_conflict) instead of motion.initial; `restart_from` names its case
+// (root attributes restart.from, restart.time, restart.step as `wakesweep case --restart`).
 study::CaseResult run_study_case(const model::CaseSpec& spec, const std::string& path,
                                  const StudyCaseLabel& label,
                                  const std::atomic<bool>* stop = nullptr, bool durable = true,
-                                 bool resume = true);
+                                 bool resume = true, const model::Checkpoint* restart = nullptr,
+                                 const std::string& restart_from = {});
 
 // Whether `path` is an interrupted run of case `hash` = `spec` that a resume may continue: a
 // finished case file (renamed from its .part, so whole) of status interrupted, this case_hash,

@@ -37,6 +37,7 @@
 
 #include "wakesweep/io/input_error.hpp"
 #include "wakesweep/model/case_spec.hpp"
+#include "wakesweep/study/bifurcation.hpp"
 #include "wakesweep/study/flutter_search.hpp"
 
 #include <cstddef>
@@ -73,9 +74,12 @@ struct Study {
     std::vector<std::string> swept_keys; // every swept key, in order of first appearance
     std::vector<std::string> factors;    // one line per factor: "grid flow.u_inf: 26 values"
     std::vector<StudyCase> cases;        // in expansion order (flutter: the boundary points)
-    std::optional<study::FlutterSettings> flutter; // the flutter: block, if any
-    StudyLimits limits;                            // the limits: block (or the defaults)
-    std::size_t case_count = 0;                    // cases of the study (also when streamed)
+    std::optional<study::FlutterSettings> flutter;         // the flutter: block, if any
+    std::optional<study::BifurcationSettings> bifurcation; // the bifurcation: block, if any
+    // bifurcation_specs[p][v]: case p of the sweep with the parameter at bifurcation->values[v]
+    std::vector<std::vector<model::CaseSpec>> bifurcation_specs;
+    StudyLimits limits;         // the limits: block (or the defaults)
+    std::size_t case_count = 0; // cases of the study (also when streamed)
     // The resolved study (DIR/study.resolved.yaml): a study file again, with the base case written
     // out in full (every default filled in) and the sweep as given; it gives the same cases.
     std::string resolved_yaml;
@@ -86,6 +90,14 @@ struct Study {
 // keys and the keys the study kind varies, e.g. flutter_evaluation_keys).
 StudyCase evaluation_case(const model::CaseSpec& spec, std::size_t index,
                           const std::vector<std::string>& keys);
+// Evaluation `index` of a continuation (a bifurcation step's segment): evaluation_case, and
+// when it starts from the checkpoint of the case `restart_id` its id is the hash of its
+// parameters and restart.from = restart_id (the same parameters from another state are
+// another case).
+StudyCase continuation_case(const model::CaseSpec& spec, std::size_t index,
+                            const std::vector<std::string>& keys, const std::string& restart_id);
+// The columns of a bifurcation study's evaluations: the swept keys, the parameter, solver.t_end.
+std::vector<std::string> bifurcation_evaluation_keys(const Study& study);
 // Evaluation `index` of a flutter study: boundary point `point` at flow.u_inf = speed [m/s],
 // its id the hash of those parameters and `swept` the values of flutter_evaluation_keys.
 StudyCase flutter_evaluation(const Study& study, std::size_t point, double speed,

@@ -33,6 +33,7 @@
 // and concurrent shards of one study do not clash (the last to finish wins).
 
 #include "wakesweep/io/study_config.hpp"
+#include "wakesweep/study/bifurcation.hpp"
 #include "wakesweep/study/flutter_search.hpp"
 #include "wakesweep/study/scheduler.hpp"
 
@@ -50,11 +51,25 @@ struct FlutterIndex {
     std::vector<model::LinearReference> linear;
 };
 
+// The map of a bifurcation study (docs/study-file.md, "Bifurcation maps"): its points (the
+// Study as read), the branches' steps [point][branch][step], the evaluations (for the case
+// ids) and the linear reference of every point at every value [point][value] (the describing
+// function's LCO beside).
+struct BifurcationIndex {
+    const Study* points = nullptr;
+    std::vector<std::string> branches; // "up", "down"
+    std::vector<std::vector<std::vector<study::BifurcationStep>>> steps;
+    const std::vector<StudyCase>* evaluations = nullptr;
+    std::vector<std::vector<model::LinearReference>> linear;
+};
+
 // rows: one per case of `study` (nullopt = pending); for a flutter study `study` lists the
-// evaluations (flutter_evaluation) and `flutter` the boundary. Throws std::runtime_error on
-// I/O errors.
+// evaluations (flutter_evaluation) and `flutter` the boundary; for a bifurcation study the
+// evaluations (continuation_case) and `bifurcation` the map (group `bifurcation` of study.h5,
+// DIR/bifurcation.csv). Throws std::runtime_error on I/O errors.
 void write_study_index(const std::string& directory, const Study& study,
                        const std::vector<std::optional<study::CaseResult>>& rows,
-                       const FlutterIndex* flutter = nullptr);
+                       const FlutterIndex* flutter = nullptr,
+                       const BifurcationIndex* bifurcation = nullptr);
 
 } // namespace wakesweep::io

@@ -33,6 +33,9 @@ struct CaseResult {
     double wall_time = std::numeric_limits<double>::quiet_NaN(); // run time of the case [s]
     std::int64_t steps = 0;                                      // time steps taken [-]
     Metrics metrics;                                             // NaN = not known
+    // Numbers a study kind's round runner adds to the row for its client (adaptive_study.hpp,
+    // e.g. the cycle measures of a bifurcation step); not stored in the case file or index.
+    std::vector<double> measures;
 };
 
 // completed, diverged and failed are final (a resume does not re-run them; failed ones with
