@@ -684,8 +684,7 @@ study::BifurcationSettings read_bifurcation(const Entry& block, const std::strin
         fail(file, parameter->value.Mark(),
              fmt::format("bifurcation.parameter '{}' is not a case key the continuation can "
                          "vary{}",
-                         b.parameter,
-                         detail::did_you_mean(closest_case_key(b.parameter).value_or(""))),
+                         b.parameter, detail::did_you_mean(closest_case_key(b.parameter))),
              "a dotted case key that defines the case, e.g. flow.u_inf (not solver.t_end or "
              "motion.initial.*, which the continuation sets)");
     if (const Entry* d = find(items, "direction")) {
