@@ -26,10 +26,10 @@ _EXPORTS = {
     "paraview": ["write_xdmf"],
     "case": ["CaseData", "CaseFileError", "Params", "WakeSnapshot", "case_params", "load_case",
              "read_params", "wake_snapshot", "wake_times"],
-    "plots": ["default_groups", "plot_flutter_map", "plot_histories", "plot_scatter",
-              "plot_wagner", "plot_wake", "wagner_response"],
+    "plots": ["default_groups", "plot_bifurcation", "plot_flutter_map", "plot_histories",
+              "plot_scatter", "plot_wagner", "plot_wake", "wagner_response"],
     "report": ["write_report"],
-    "study": ["StudyError", "case_files", "load_flutter", "load_study"],
+    "study": ["StudyError", "case_files", "load_bifurcation", "load_flutter", "load_study"],
     "theory": ["theodorsen", "wagner_exact", "wagner_jones"],
 }
 _WHERE = {name: mod for mod, names in _EXPORTS.items() for name in names}

@@ -21,6 +21,8 @@ KINDS = {
     "wake": "a wake snapshot coloured by circulation, with the plate (Figs. 6, 8, 9); one case",
     "wagner": "sudden-start normal force against Wagner's function (Fig. 3); case files",
     "flutter": "flutter boundary, nonlinear vs linear, against a parameter; one study dir",
+    "bifurcation": "bifurcation map: LCO amplitude against the continuation parameter, up and "
+                   "down branches, describing function; one study dir",
     "scatter": "a study column against another (--x, --y); one study dir",
 }
 
@@ -125,6 +127,10 @@ def _plot(args: argparse.Namespace) -> int:
             raise _Usage("plot wake takes one case file")
         plots.plot_wake(args.paths[0], t=args.time, clip_percentile=args.clip,
                         color_by=args.color_by or "gamma", out=args.output)
+    elif args.kind == "bifurcation":
+        if len(args.paths) != 1:
+            raise _Usage("plot bifurcation takes one study directory")
+        plots.plot_bifurcation(args.paths[0], out=args.output)
     elif args.kind == "flutter":
         if len(args.paths) != 1:
             raise _Usage("plot flutter takes one study directory")

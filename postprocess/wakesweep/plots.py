@@ -621,3 +621,63 @@ def plot_scatter(study: "pd.DataFrame | PathLike", x: str, y: str | Sequence[str
     for panel in axes[len(ys):]:
         panel.set_visible(False)
     return _finish(fig, out)
+
+
+# Markers of the bifurcation statuses: filled for a limit cycle, hollow otherwise.
+_BIFURCATION_MARKERS = {"lco": "o", "aperiodic": "*", "decayed": "o", "not_settled": "s",
+                        "diverged": "x", "failed": "x", "pending": "."}
+
+
+def plot_bifurcation(bifurcation: "pd.DataFrame | PathLike", point: int | None = None,
+                     ax: AxesArg = None, out: PathLike | None = None) -> Figure:
+    """The bifurcation map of a study: the limit-cycle amplitude of alpha (half peak-to-peak,
+    deg) against the continuation parameter, the up branch (solid, triangles up) and the down
+    branch (dashed, triangles down) of each point, a marker per step's status (filled: a limit
+    cycle; hollow: decayed, to rest or to a static equilibrium; x: diverged), the describing
+    function's stable LCO amplitude (dotted) and the linear flutter speed (vertical line, exact
+    p method, when the parameter is ``flow.u_inf``).
+
+    ``bifurcation``: the DataFrame of :func:`wakesweep.load_bifurcation` or a study directory;
+    ``point``: one point only (default: every point, one color each)."""
+    from .study import load_bifurcation
+
+    df = _study_frame(bifurcation, load_bifurcation)
+    if df is None or len(df) == 0:
+        raise LookupError("no bifurcation map in this study (no group 'bifurcation')")
+    parameter = str(df.attrs.get("parameter", "parameter"))
+    fig, (axis,) = _axes_list(ax, 1, (7.0, 4.5))
+    points = sorted(df["point"].unique()) if point is None else [point]
+    for k, p in enumerate(points):
+        color = f"C{k % 10}"
+        sel = df[df["point"] == p]
+        tag = "" if len(points) == 1 else f" (point {p})"
+        for branch, style, marker in (("up", "-", "^"), ("down", "--", "v")):
+            b = sel[sel["branch"] == branch].sort_values("step")
+            if len(b) == 0:
+                continue
+            x = np.asarray(b["parameter"], dtype=float)
+            a = np.asarray(b["alpha_amplitude_deg"], dtype=float)
+            axis.plot(x, a, style, color=color, lw=1.2, label=f"{branch} branch{tag}")
+            for xi, ai, status in zip(x, a, b["status"]):
+                m = _BIFURCATION_MARKERS.get(str(status), ".")
+                filled = status in ("lco", "aperiodic")
+                axis.plot([xi], [ai], marker if m == "o" else m, color=color, ms=6,
+                          mfc=color if filled else "none")
+        df_line = sel[sel["branch"] == sel["branch"].iloc[0]].sort_values("parameter")
+        if "linear_lco_amplitude_deg" in df_line.columns:
+            lco = np.asarray(df_line["linear_lco_amplitude_deg"], dtype=float)
+            if np.isfinite(lco).any():
+                axis.plot(np.asarray(df_line["parameter"], dtype=float), lco, "d:", ms=5, color="black"
+                          if len(points) == 1 else color, lw=1.6,
+                          label="describing function" + tag)
+        if parameter == "flow.u_inf" and "linear_flutter_speed_p" in sel.columns:
+            uf = float(sel["linear_flutter_speed_p"].iloc[0])
+            if np.isfinite(uf):
+                axis.axvline(uf, color="gray", lw=1.0, ls="-.",
+                             label=f"linear flutter speed {uf:.4g} m/s" + tag)
+    axis.set_xlabel(labels.axis_label(parameter))
+    axis.set_ylabel(r"LCO amplitude of $\alpha$ [deg]")
+    axis.set_ylim(bottom=0.0)
+    axis.grid(True, alpha=0.3)
+    axis.legend(fontsize=8)
+    return _finish(fig, out)

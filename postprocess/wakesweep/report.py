@@ -14,7 +14,7 @@ import numpy as np
 
 from . import plots
 from .case import case_params, load_case, wake_times
-from .study import case_files, load_flutter, load_study
+from .study import case_files, load_bifurcation, load_flutter, load_study
 
 MAX_HISTORY_FIGURES = 8
 MAX_LINES = 6
@@ -131,6 +131,8 @@ def write_report(directory: str | os.PathLike[str], out_dir: str | os.PathLike[s
     - ``wake_<case>.png``: the last wake snapshot of one case per scenario, the one with the
       largest α0, then lowest u∞, then shortest run (Figs. 6, 8, 9);
     - ``flutter_map.png``: the flutter boundary, nonlinear vs linear, when the study has one;
+    - ``bifurcation.png``: the bifurcation map (up and down branches, describing function),
+      when the study has one;
     - ``scatter_<parameter>.png``: the per-case metrics of the index (steady and peak values,
       damping, frequencies, ...) against each sweep axis (see swept_columns), one series per
       combination of the study's other factors;
@@ -239,6 +241,10 @@ def write_report(directory: str | os.PathLike[str], out_dir: str | os.PathLike[s
     flutter = load_flutter(directory)
     if flutter is not None and len(flutter):
         save(plots.plot_flutter_map, "flutter_map.png", flutter)
+    # The bifurcation map.
+    bifurcation = load_bifurcation(directory)
+    if bifurcation is not None and len(bifurcation):
+        save(plots.plot_bifurcation, "bifurcation.png", bifurcation)
 
     # Metrics against each swept parameter: one figure per parameter, a panel per metric.
     swept = swept_columns(df)

@@ -163,6 +163,56 @@ def load_flutter(directory: PathLike) -> pd.DataFrame | None:
     return df
 
 
+def load_bifurcation(directory: PathLike) -> pd.DataFrame | None:
+    """The bifurcation map of a study (group ``bifurcation`` of DIR/study.h5, dimensions
+    ``point``, ``branch``, ``step``) as a long table, one row per point, branch and step
+    (point-major): ``point``, the point's swept parameters and linear speeds
+    (``linear_flutter_speed_p`` ...), ``branch`` (``up`` or ``down``), ``step``, then
+    ``parameter`` (the value of the continuation parameter, named in ``df.attrs["parameter"]``),
+    ``status``, ``case_id``, ``alpha_amplitude_deg``, ``alpha_mean_deg``, ``Hz_amplitude``,
+    ``Hz_mean``, ``frequency_hz``, ... and the describing function's
+    ``linear_lco_amplitude_deg``, ``linear_lco_frequency_hz`` (docs/study-file.md,
+    "Bifurcation maps"). None when the study has no bifurcation block."""
+    index = _study_dir(directory) / "study.h5"
+    if not index.exists():
+        return None
+    with h5py.File(index, "r") as f:
+        if "bifurcation" not in f:
+            return None
+        grp = f["bifurcation"]
+        points = _group_frame(grp, "point")
+        directions = [str(v) for v in _h5.read_column(grp["branch_direction"])]
+        columns, units, long_names = {}, dict(points.attrs.get("units", {})), {}
+        shape = None
+        for name, obj in _h5.members(grp):
+            if not isinstance(obj, h5py.Dataset) or obj.ndim != 3:
+                continue
+            data = np.asarray(obj[()])
+            shape = data.shape
+            flat = data.reshape(-1)
+            if flat.dtype.kind in "SO":
+                flat = np.array([_h5.decode(v) for v in flat.tolist()], dtype=object)
+            columns[name] = flat
+            attrs = _h5.attrs_of(obj)
+            if "units" in attrs:
+                units[name] = str(attrs["units"])
+            if "long_name" in attrs:
+                long_names[name] = str(attrs["long_name"])
+        attrs = _h5.attrs_of(grp)
+    n_p, n_b, n_s = shape if shape is not None else (len(points), len(directions), 0)
+    rows = pd.DataFrame({
+        "branch": np.tile(np.repeat(np.array(directions, dtype=object), n_s), n_p),
+        "step": np.tile(np.arange(n_s), n_p * n_b),
+    })
+    per_point = points.loc[np.repeat(np.arange(n_p), n_b * n_s)].reset_index(drop=True)
+    df = pd.concat([per_point, rows, pd.DataFrame(columns)], axis=1)
+    df.attrs.update(attrs)
+    df.attrs["units"] = units
+    df.attrs["long_name"] = long_names
+    df.attrs["source"] = f"{index}:/bifurcation"
+    return df
+
+
 def case_files(directory: PathLike, df: pd.DataFrame | None = None) -> list[str]:
     """Paths of the case files of a study, in index order (DIR/cases/<id>.h5; rows whose file
     is missing are left out)."""
