@@ -13,7 +13,7 @@ add_executable(wakesweep_compare_cases compare_cases.cpp)
 target_link_libraries(wakesweep_compare_cases PRIVATE wakesweep HDF5::HDF5 wakesweep_warnings
                       wakesweep_sanitize)
 
-foreach(mode identical sigterm flutter)
+foreach(mode identical sigterm flutter bifurcation)
   add_test(NAME mpi/${mode}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_mpi_test.sh ${mode}
                    $<TARGET_FILE:wakesweep_cli> $<TARGET_FILE:wakesweep_compare_cases>

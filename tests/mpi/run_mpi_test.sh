@@ -12,6 +12,10 @@
 #                 the root broadcasts each round's samples, so every rank asks for the same
 #                 next round; cases and boundary (flutter.csv) must equal a -j 1 run's, and a
 #                 second mpirun must find every evaluation done.
+# MODE bifurcation: a bifurcation map (tests/engine/data/bifurcation_flat.yaml) under `mpirun
+#                 -np 2`: the root broadcasts each round's rows with their cycle measures, so
+#                 both ranks continue the branches alike; cases and map (bifurcation.csv) must
+#                 equal a -j 1 run's, and a second mpirun must find every case done.
 set -euo pipefail
 mode=$1 wakesweep=$2 compare=$3 study=$4 work=$5
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
@@ -97,6 +101,20 @@ flutter)
         || fail "second mpirun"
     [ "$(ls -i "$work/np3/cases" | sort)" = "$before" ] || fail "the second mpirun re-ran cases"
     cmp "$work/j1/flutter.csv" "$work/np3/flutter.csv" || fail "the resumed boundary differs"
+    ;;
+bifurcation)
+    bstudy="$(dirname "$study")/../engine/data/bifurcation_flat.yaml"
+    "$wakesweep" run "$bstudy" -o "$work/j1" -j 1 > "$work/j1.log" 2>&1 || fail "-j 1 run (see $work/j1.log)"
+    $mpi -np 2 "$wakesweep" run "$bstudy" -o "$work/np2" -j 1 > "$work/np2.log" 2>&1 \
+        || fail "mpirun -np 2 (see $work/np2.log)"
+    grep -q "with 2 ranks" "$work/np2.log" || fail "the run did not use 2 ranks"
+    "$compare" "$work/j1" "$work/np2" || fail "np 2 cases differ from -j 1"
+    cmp "$work/j1/bifurcation.csv" "$work/np2/bifurcation.csv" || fail "the map differs from -j 1"
+    before=$(ls -i "$work/np2/cases" | sort)
+    $mpi -np 2 "$wakesweep" run "$bstudy" -o "$work/np2" -j 1 > "$work/np2-again.log" 2>&1 \
+        || fail "second mpirun"
+    [ "$(ls -i "$work/np2/cases" | sort)" = "$before" ] || fail "the second mpirun re-ran cases"
+    cmp "$work/j1/bifurcation.csv" "$work/np2/bifurcation.csv" || fail "the resumed map differs"
     ;;
 *)
     fail "unknown mode $mode"
