@@ -1,12 +1,16 @@
-# Freeplay limit cycles of the seed section below the linear flutter speed (U_F = 23.6385
-# m/s): pitch freeplay of half-width 0.5 and 1.0 deg (offset 0, about alpha_e = 0), plunge and
-# pitch free, lag locked, free and flat wake. A plain study over flow.u_inf (issue 12): each
-# case starts from rest at 3 deg pitch (6 and 3 gap half-widths: inside the cycle's basin at
-# 0.7 U_F; from 2.8 gap half-widths the section settles on the spring instead, at
+# Bifurcation map of the seed section's freeplay limit cycles below the linear flutter speed
+# (U_F = 23.6385 m/s): pitch freeplay of half-width 0.5 and 1.0 deg (offset 0, about
+# alpha_e = 0), plunge and pitch free, lag locked, free and flat wake (docs/study-file.md,
+# "Bifurcation maps"). Each branch continues its state from speed to speed; a step settles
+# when the amplitude of alpha changes by less than 0.5 % over 10 cycles (at most 40 s). Both
+# branches start from a 3 deg perturbation (6 and 3 gap half-widths: inside the cycle's basin
+# at 0.7 U_F; from 2.8 gap half-widths the section settles on the spring instead, at
 # +-delta / (1 - (U/U_D)^2)). The amplitude is proportional to delta for linear aerodynamics;
-# the describing function's prediction is in each case file (linear.lco_amplitude_deg).
+# the describing function's prediction is beside it (linear_lco_amplitude_deg).
 # Expected at 0.7 U_F = 16.547 m/s (oracle, flat wake): A = 2.842 delta at 3.0018 Hz.
-study: {name: lco_freeplay, description: "pitch freeplay: LCO amplitude against the speed and the gap"}
+# The wake beyond 10 chords is amalgamated (solver.far_wake, docs/numerics.md): a branch runs
+# hundreds of seconds. Long: not in the default run or CI.
+study: {name: lco_freeplay, description: "pitch freeplay: bifurcation map over the speed, for two gaps, free and flat wake"}
 base:
   section:
     sigma: 0.1
@@ -21,11 +25,15 @@ base:
   motion:
     type: aeroelastic
     free: [z, alpha]
-    initial: {alpha_deg: 3.0}
-  solver: {dt: 3.0e-3, t_end: 8.0, kernel: auto}
+  solver: {dt: 3.0e-3, t_end: 8.0, kernel: auto, far_wake: {distance: 10.0}}  # t_end: set by the map
   output: {history_every: 1, wake_every: 0}
 sweep:
   grid:
-    flow.u_inf: [14.184, 16.547, 18.911, 21.275]
     section.nonlinear.alpha.freeplay_deg: [0.5, 1.0]
     solver.wake: [free, flat]
+bifurcation:
+  parameter: flow.u_inf
+  values: [14.184, 16.547, 18.911, 21.275]
+  direction: up_down
+  settle: {cycles: 10, tolerance: 0.005, max_time: 40.0}
+  perturbation: {alpha_deg: 3.0}
