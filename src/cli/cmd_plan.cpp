@@ -171,6 +171,17 @@ wakesweep::cli::CommandRunner add_plan(CLI::App& app) {
                            f.scan, f.speed_min, f.speed_max, f.tolerance, f.max_evaluations,
                            f.max_alpha_deg);
             }
+            if (study.bifurcation) {
+                const study::BifurcationSettings& b = *study.bifurcation;
+                fmt::print("bifurcation map: the cases below are its points; each runs {} "
+                           "branch{} over {} values of {}, every value in segments of {} "
+                           "cycles until the amplitude settles within {} (at most {} s of "
+                           "simulated time per value); the estimate below is for the points "
+                           "at their base t_end only\n",
+                           b.direction == study::BifurcationDirection::up_down ? 2 : 1,
+                           b.direction == study::BifurcationDirection::up_down ? "es" : "",
+                           b.values.size(), b.parameter, b.cycles, b.tolerance, b.max_time);
+            }
             fmt::print("factors (the cases are their product; the last varies fastest):\n");
             for (const std::string& f : study.factors) fmt::print("  {}\n", f);
             if (args->quiet) return;
