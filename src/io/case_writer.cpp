@@ -17,15 +17,7 @@
 #include <stdexcept>
 #include <system_error>
 
-#ifndef WAKESWEEP_VERSION
-#define WAKESWEEP_VERSION "unknown"
-#endif
-
 namespace wakesweep::io {
-
-std::string library_version() {
-    return WAKESWEEP_VERSION;
-}
 
 namespace {
 
