@@ -1,7 +1,7 @@
 #pragma once
 // A study as the engine sees it: its resolved cases, the limits they were checked against and
-// the settings of its kind (a flutter search, a bifurcation map). io/study_config.hpp reads it from a study file
-// (io::Study is this type); run_study and run_adaptive work on its cases.
+// the settings of its kind (a flutter search, a bifurcation map). io/study_config.hpp reads it
+// from a study file (io::Study is this type); run_study and run_adaptive work on its cases.
 
 #include "wakesweep/model/case_spec.hpp"
 #include "wakesweep/study/bifurcation.hpp"
@@ -44,8 +44,8 @@ struct Study {
     std::optional<BifurcationSettings> bifurcation; // the bifurcation: block, if any
     // bifurcation_specs[p][v]: case p of the sweep with the parameter at bifurcation->values[v]
     std::vector<std::vector<model::CaseSpec>> bifurcation_specs;
-    StudyLimits limits;                     // the limits: block (or the defaults)
-    std::size_t case_count = 0;             // cases of the study (also when streamed)
+    StudyLimits limits;         // the limits: block (or the defaults)
+    std::size_t case_count = 0; // cases of the study (also when streamed)
     // The resolved study (DIR/study.resolved.yaml): a study file again, with the base case written
     // out in full (every default filled in) and the sweep as given; it gives the same cases.
     std::string resolved_yaml;
