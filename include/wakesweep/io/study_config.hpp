@@ -37,6 +37,7 @@
 
 #include "wakesweep/io/input_error.hpp"
 #include "wakesweep/model/case_spec.hpp"
+#include "wakesweep/study/bifurcation.hpp"
 #include "wakesweep/study/flutter_search.hpp"
 #include "wakesweep/study/study.hpp"
 
@@ -59,6 +60,14 @@ using study::StudyLimits;
 // keys and the keys the study kind varies, e.g. flutter_evaluation_keys).
 StudyCase evaluation_case(const model::CaseSpec& spec, std::size_t index,
                           const std::vector<std::string>& keys);
+// Evaluation `index` of a continuation (a bifurcation step's segment): evaluation_case, and
+// when it starts from the checkpoint of the case `restart_id` its id is the hash of its
+// parameters and restart.from = restart_id (the same parameters from another state are
+// another case).
+StudyCase continuation_case(const model::CaseSpec& spec, std::size_t index,
+                            const std::vector<std::string>& keys, const std::string& restart_id);
+// The columns of a bifurcation study's evaluations: the swept keys, the parameter, solver.t_end.
+std::vector<std::string> bifurcation_evaluation_keys(const Study& study);
 // Evaluation `index` of a flutter study: boundary point `point` at flow.u_inf = speed [m/s],
 // its id the hash of those parameters and `swept` the values of flutter_evaluation_keys.
 StudyCase flutter_evaluation(const Study& study, std::size_t point, double speed,

@@ -1,9 +1,10 @@
 #pragma once
 // A study as the engine sees it: its resolved cases, the limits they were checked against and
-// the settings of its kind (a flutter search). io/study_config.hpp reads it from a study file
-// (io::Study is this type); run_study and run_adaptive work on its cases.
+// the settings of its kind (a flutter search, a bifurcation map). io/study_config.hpp reads it
+// from a study file (io::Study is this type); run_study and run_adaptive work on its cases.
 
 #include "wakesweep/model/case_spec.hpp"
+#include "wakesweep/study/bifurcation.hpp"
 #include "wakesweep/study/flutter_search.hpp"
 
 #include <cstddef>
@@ -40,8 +41,11 @@ struct Study {
     std::vector<std::string> factors;       // one line per factor: "grid flow.u_inf: 26 values"
     std::vector<StudyCase> cases;           // in expansion order (flutter: the boundary points)
     std::optional<FlutterSettings> flutter; // the flutter: block, if any
-    StudyLimits limits;                     // the limits: block (or the defaults)
-    std::size_t case_count = 0;             // cases of the study (also when streamed)
+    std::optional<BifurcationSettings> bifurcation; // the bifurcation: block, if any
+    // bifurcation_specs[p][v]: case p of the sweep with the parameter at bifurcation->values[v]
+    std::vector<std::vector<model::CaseSpec>> bifurcation_specs;
+    StudyLimits limits;         // the limits: block (or the defaults)
+    std::size_t case_count = 0; // cases of the study (also when streamed)
     // The resolved study (DIR/study.resolved.yaml): a study file again, with the base case written
     // out in full (every default filled in) and the sweep as given; it gives the same cases.
     std::string resolved_yaml;
