@@ -168,10 +168,16 @@ void replay_case_file(const std::string& path, model::Observer& observer) {
     std::vector<std::vector<double>> h;
     for (const char* name : k_history_names) h.push_back(file.open_dataset(name).read<double>());
     const std::vector<std::int64_t> count = file.open_dataset("n_vortices").read<std::int64_t>();
+    // Gust cases also store gust_velocity (case_writer.cpp appends it after n_vortices).
+    const bool gust = file.has_link("gust_velocity");
+    const std::vector<double> gust_velocity =
+        gust ? file.open_dataset("gust_velocity").read<double>() : std::vector<double>{};
     const std::size_t rows = count.size();
     for (const auto& column : h)
         if (column.size() != rows)
             throw std::runtime_error("'" + path + "': history datasets differ in length");
+    if (gust && gust_velocity.size() != rows)
+        throw std::runtime_error("'" + path + "': gust_velocity differs in length");
     for (std::size_t i = 0; i < rows; ++i) {
         model::HistorySample s;
         double* f[] = {&s.time,
@@ -192,6 +198,7 @@ void replay_case_file(const std::string& path, model::Observer& observer) {
                        &s.M_rk};
         for (std::size_t k = 0; k < std::size(f); ++k) *f[k] = h[k][i];
         s.n_vortices = count[i];
+        if (gust) s.gust_velocity = gust_velocity[i];
         observer.history(s);
     }
     const hdf5::Group wake = file.open_group("wake");

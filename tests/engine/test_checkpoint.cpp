@@ -14,6 +14,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -86,7 +87,7 @@ bool same(const model::HistorySample& a, const model::HistorySample& b) {
                         b.M_rk};
     for (std::size_t i = 0; i < std::size(x); ++i)
         if (!same(x[i], y[i])) return false;
-    return a.n_vortices == b.n_vortices;
+    return a.n_vortices == b.n_vortices && same(a.gust_velocity, b.gust_velocity);
 }
 
 bool same(const model::Checkpoint& a, const model::Checkpoint& b) {
@@ -366,6 +367,40 @@ TEST_CASE("checkpoint: the case file's checkpoint group reads back to the same b
     REQUIRE(io::run_case_to_file(diverging, bad, opt).status == model::CaseStatus::diverged);
     REQUIRE_THROWS_WITH(io::load_restart_source(bad),
                         Catch::Contains("only the state of a completed or interrupted case"));
+}
+
+TEST_CASE("checkpoint: a gust case's file replays every history row, gust_velocity included",
+          "[checkpoint][hdf5][gust]") {
+    // What a study's resume of an interrupted case copies into the new file (replay_case_file):
+    // it must give the rows the simulation gave, bit for bit, including the gust's wash.
+    const auto dir = test::scratch_dir("engine", "checkpoint_gust_replay");
+    model::CaseSpec spec = aeroelastic_case();
+    spec.flow.u_inf = 10.0;
+    spec.gust.type = model::GustType::one_minus_cosine;
+    spec.gust.amplitude = 0.2;
+    spec.gust.length = 1.0;
+    spec.gust.front = 0.6;
+    const std::string path = (dir / "case.h5").string();
+    io::RunCaseOptions opt;
+    opt.durable = false;
+    REQUIRE(io::run_case_to_file(spec, path, opt).status == model::CaseStatus::completed);
+    model::Simulation sim(spec);
+    Recorder direct;
+    REQUIRE(sim.run(direct).status == model::CaseStatus::completed);
+    Recorder replayed;
+    io::replay_case_file(path, replayed);
+    REQUIRE(replayed.rows.size() > 10);
+    double largest = 0.0;
+    for (const auto& row : replayed.rows) largest = std::max(largest, std::abs(row.gust_velocity));
+    CHECK(largest > 0.1); // the gust crossed the plate within the record
+    bool all_same = replayed.rows.size() <= direct.rows.size();
+    for (std::size_t i = 0; all_same && i < replayed.rows.size(); ++i) {
+        const auto it = std::find_if(direct.rows.begin(), direct.rows.end(), [&](const auto& d) {
+            return same(d.time, replayed.rows[i].time);
+        });
+        all_same = it != direct.rows.end() && same(*it, replayed.rows[i]);
+    }
+    CHECK(all_same);
 }
 
 TEST_CASE("checkpoint: wakesweep case --restart equals the run in one go, bit for bit",
