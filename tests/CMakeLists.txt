@@ -9,7 +9,8 @@ function(wakesweep_suite name folder)
     return()
   endif()
   add_executable(${name} ${sources})
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  # PROJECT_SOURCE_DIR: a test may check against a private table ("src/io/history_columns.hpp").
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE wakesweep wakesweep_catch_main yaml-cpp fmt::fmt HDF5::HDF5
                         wakesweep_warnings wakesweep_sanitize)
   target_compile_definitions(${name} PRIVATE

@@ -5,6 +5,7 @@
 
 #include "checkpoint_hdf5.hpp"
 #include "errno_text.hpp"
+#include "history_columns.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -30,41 +31,19 @@ struct ColumnSpec {
     const char* sample_dimension = nullptr; // CF ragged-array count variable
 };
 
-// Root datasets on dimension `time` (time is the coordinate variable). Order = HistorySample.
-constexpr ColumnSpec k_history_columns[] = {
-    {"time", "s",
-     "simulation time at the end of the stored step: the kinematics are the state at this "
-     "time, the loads the mean of the steps before and after it (docs/case-file.md)"},
-    {"Hx", "m", "midchord position along x"},
-    {"Hz", "m", "midchord position along z (up)"},
-    {"alpha", "rad", "angle of attack, nose up positive"},
-    {"Hx_dot", "m/s", "midchord velocity along x"},
-    {"Hz_dot", "m/s", "midchord velocity along z (up)"},
-    {"alpha_dot", "rad/s", "pitch rate, nose up positive"},
-    {"Gamma_b", "m2/s", "body circulation, counter-clockwise positive"},
-    {"Fn", "N/m", "pressure force along the plate normal n"},
-    {"Ft", "N/m",
-     "tau component (towards the leading edge) of the pressure force, = -F_tau of the "
-     "paper's Eq. 25 (the trailing-edge suction); ~0 when the Kutta condition holds"},
-    {"leading_edge_suction", "N/m",
-     "leading-edge suction force, along tau (towards the leading edge)"},
-    {"M", "N", "pressure moment about the midchord, nose up positive"},
-    {"lift", "N/m", "pressure force normal to the free stream"},
-    {"drag", "N/m", "pressure force along the free stream"},
-    {"Fn_rk", "N/m", "Runge-Kutta-weighted mean of Fn over the step"},
-    {"M_rk", "N", "Runge-Kutta-weighted mean of M over the step"},
-    {"n_vortices", "1", "number of wake vortices, nascent one included", true},
-};
-constexpr std::size_t k_history_doubles = std::size(k_history_columns) - 1;
-// Appended after n_vortices in gust cases only (a case without a gust keeps its file as before).
-constexpr ColumnSpec k_gust_velocity_column{
-    "gust_velocity", "m/s",
-    "gust velocity w at the midchord, normal to the free stream, positive up (0 outside the "
-    "gust)"};
+// Root datasets on dimension `time` (time is the coordinate variable): the columns of
+// history_columns.hpp that this case writes, in its order.
+std::vector<const detail::HistoryColumn*> case_history_columns(bool gust) {
+    std::vector<const detail::HistoryColumn*> out;
+    for (const detail::HistoryColumn& column : detail::k_history_columns)
+        if (detail::history_column_written(column, gust)) out.push_back(&column);
+    return out;
+}
 
-std::vector<ColumnSpec> history_columns(bool gust) {
-    std::vector<ColumnSpec> out(std::begin(k_history_columns), std::end(k_history_columns));
-    if (gust) out.push_back(k_gust_velocity_column);
+std::vector<ColumnSpec> column_specs(const std::vector<const detail::HistoryColumn*>& columns) {
+    std::vector<ColumnSpec> out;
+    for (const detail::HistoryColumn* c : columns)
+        out.push_back({c->name, c->units, c->long_name, c->integer != nullptr});
     return out;
 }
 
@@ -218,7 +197,8 @@ struct CaseWriter::Impl {
     // Declaration order = reverse closing order: datasets, then groups, then the file.
     hdf5::File file;
     hdf5::Group wake_group;
-    std::vector<ColumnSpec> history_specs; // the Table's columns point into it
+    std::vector<const detail::HistoryColumn*> history_columns; // the fields of the samples
+    std::vector<ColumnSpec> history_specs;                     // the Table's columns point into it
     Table history;
     Table snapshots;
     Table vortices;
@@ -226,7 +206,9 @@ struct CaseWriter::Impl {
 
     Impl(std::string part_path, const CaseWriterOptions& opts)
         : options(opts), part(std::move(part_path)), file(hdf5::File::create(part)),
-          wake_group(file.create_group("wake")), history_specs(history_columns(opts.gust_velocity)),
+          wake_group(file.create_group("wake")),
+          history_columns(case_history_columns(opts.gust_velocity)),
+          history_specs(column_specs(history_columns)),
           history(file, history_specs, "time", true, opts.history_chunk),
           snapshots(wake_group, k_snapshot_columns, "snapshot", false, opts.snapshot_chunk),
           vortices(wake_group, k_vortex_columns, "vortex", false, opts.vortex_chunk) {}
@@ -280,26 +262,13 @@ void require_open(const void* impl, const std::string& path, const std::string& 
 void CaseWriter::history(const model::HistorySample& sample) {
     require_open(m_impl.get(), m_path, m_error);
     Table& table = m_impl->history;
-    const double values[k_history_doubles] = {sample.time,
-                                              sample.Hx,
-                                              sample.Hz,
-                                              sample.alpha,
-                                              sample.Hx_dot,
-                                              sample.Hz_dot,
-                                              sample.alpha_dot,
-                                              sample.Gamma_b,
-                                              sample.Fn,
-                                              sample.Ft,
-                                              sample.leading_edge_suction,
-                                              sample.M,
-                                              sample.lift,
-                                              sample.drag,
-                                              sample.Fn_rk,
-                                              sample.M_rk};
-    for (std::size_t i = 0; i < k_history_doubles; ++i) table.column(i).reals.push_back(values[i]);
-    table.column(k_history_doubles).integers.push_back(sample.n_vortices);
-    if (m_impl->options.gust_velocity)
-        table.column(k_history_doubles + 1).reals.push_back(sample.gust_velocity);
+    const std::vector<const detail::HistoryColumn*>& columns = m_impl->history_columns;
+    for (std::size_t i = 0; i < columns.size(); ++i) {
+        if (columns[i]->integer != nullptr)
+            table.column(i).integers.push_back(sample.*(columns[i]->integer));
+        else
+            table.column(i).reals.push_back(sample.*(columns[i]->real));
+    }
     ++m_history_rows;
     try {
         m_impl->flush_if_full(table);

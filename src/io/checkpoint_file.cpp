@@ -5,6 +5,7 @@
 #include "wakesweep/io/hdf5.hpp"
 
 #include "checkpoint_hdf5.hpp"
+#include "history_columns.hpp"
 
 #include <cmath>
 #include <cstdint>
@@ -71,24 +72,6 @@ constexpr VortexColumn k_vortex_columns[] = {
     {"z", "m", "position along z (up) of a convected wake vortex at the checkpoint"},
     {"gamma", "m2/s", "circulation of a convected wake vortex, counter-clockwise positive"},
 };
-
-// Root history datasets in model::HistorySample order (case_writer.cpp writes them).
-constexpr const char* k_history_names[] = {"time",
-                                           "Hx",
-                                           "Hz",
-                                           "alpha",
-                                           "Hx_dot",
-                                           "Hz_dot",
-                                           "alpha_dot",
-                                           "Gamma_b",
-                                           "Fn",
-                                           "Ft",
-                                           "leading_edge_suction",
-                                           "M",
-                                           "lift",
-                                           "drag",
-                                           "Fn_rk",
-                                           "M_rk"};
 
 } // namespace
 
@@ -163,44 +146,53 @@ model::Checkpoint read_checkpoint(const std::string& path) {
     return c;
 }
 
-void replay_case_file(const std::string& path, model::Observer& observer) {
-    const hdf5::File file = hdf5::File::open_read_only(path);
-    std::vector<std::vector<double>> h;
-    for (const char* name : k_history_names) h.push_back(file.open_dataset(name).read<double>());
-    const std::vector<std::int64_t> count = file.open_dataset("n_vortices").read<std::int64_t>();
-    // Gust cases also store gust_velocity (case_writer.cpp appends it after n_vortices).
+namespace {
+
+// One history column as read back: its table entry and its values.
+struct ReadColumn {
+    const detail::HistoryColumn* column;
+    std::vector<double> reals;
+    std::vector<std::int64_t> integers;
+    std::size_t size() const { return column->integer ? integers.size() : reals.size(); }
+};
+
+// The history rows of the file, every column of history_columns.hpp that it holds (a
+// gust-only column when the case wrote it), as the writer was given them.
+void replay_histories(const hdf5::File& file, const std::string& path, model::Observer& observer) {
     const bool gust = file.has_link("gust_velocity");
-    const std::vector<double> gust_velocity =
-        gust ? file.open_dataset("gust_velocity").read<double>() : std::vector<double>{};
-    const std::size_t rows = count.size();
-    for (const auto& column : h)
-        if (column.size() != rows)
-            throw std::runtime_error("'" + path + "': history datasets differ in length");
-    if (gust && gust_velocity.size() != rows)
-        throw std::runtime_error("'" + path + "': gust_velocity differs in length");
+    std::vector<ReadColumn> columns;
+    for (const detail::HistoryColumn& column : detail::k_history_columns) {
+        if (!detail::history_column_written(column, gust)) continue;
+        const hdf5::DataSet dataset = file.open_dataset(column.name);
+        ReadColumn read{&column, {}, {}};
+        if (column.integer)
+            read.integers = dataset.read<std::int64_t>();
+        else
+            read.reals = dataset.read<double>();
+        columns.push_back(std::move(read));
+    }
+    const std::size_t rows = columns.front().size();
+    for (const ReadColumn& read : columns)
+        if (read.size() != rows)
+            throw std::runtime_error("'" + path + "': history dataset " + read.column->name +
+                                     " differs in length from time");
     for (std::size_t i = 0; i < rows; ++i) {
         model::HistorySample s;
-        double* f[] = {&s.time,
-                       &s.Hx,
-                       &s.Hz,
-                       &s.alpha,
-                       &s.Hx_dot,
-                       &s.Hz_dot,
-                       &s.alpha_dot,
-                       &s.Gamma_b,
-                       &s.Fn,
-                       &s.Ft,
-                       &s.leading_edge_suction,
-                       &s.M,
-                       &s.lift,
-                       &s.drag,
-                       &s.Fn_rk,
-                       &s.M_rk};
-        for (std::size_t k = 0; k < std::size(f); ++k) *f[k] = h[k][i];
-        s.n_vortices = count[i];
-        if (gust) s.gust_velocity = gust_velocity[i];
+        for (const ReadColumn& read : columns) {
+            if (read.column->integer)
+                s.*(read.column->integer) = read.integers[i];
+            else
+                s.*(read.column->real) = read.reals[i];
+        }
         observer.history(s);
     }
+}
+
+} // namespace
+
+void replay_case_file(const std::string& path, model::Observer& observer) {
+    const hdf5::File file = hdf5::File::open_read_only(path);
+    replay_histories(file, path, observer);
     const hdf5::Group wake = file.open_group("wake");
     if (!wake.has_link("time")) return; // no snapshot written yet
     const std::vector<double> time = wake.open_dataset("time").read<double>();

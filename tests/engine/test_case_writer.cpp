@@ -3,8 +3,10 @@
 // protocol, and the netCDF-4 readers (xarray with netCDF4 and, when installed, h5netcdf).
 // Values are stored as binary64, so every comparison of numbers here is exact.
 
+#include "src/io/history_columns.hpp"
 #include "support/cli_runner.hpp"
 #include "wakesweep/io/case_writer.hpp"
+#include "wakesweep/io/checkpoint_file.hpp"
 #include "wakesweep/io/hdf5.hpp"
 
 #include <H5DSpublic.h>
@@ -30,46 +32,28 @@ fs::path scratch(const std::string& name) {
     return test::scratch_dir("case_writer", name);
 }
 
-// Sample i has field k equal to 100 i + k, so any shuffled or shifted row shows.
+using io::detail::k_history_columns;
+
+// Sample i has column k (history_columns.hpp) equal to 100 i + k + 0.25, n_vortices 1000 + i,
+// so any shuffled or shifted row shows.
 model::HistorySample sample(int i) {
     model::HistorySample s;
-    double* fields[] = {&s.time,
-                        &s.Hx,
-                        &s.Hz,
-                        &s.alpha,
-                        &s.Hx_dot,
-                        &s.Hz_dot,
-                        &s.alpha_dot,
-                        &s.Gamma_b,
-                        &s.Fn,
-                        &s.Ft,
-                        &s.leading_edge_suction,
-                        &s.M,
-                        &s.lift,
-                        &s.drag,
-                        &s.Fn_rk,
-                        &s.M_rk};
-    for (int k = 0; k < 16; ++k) *fields[k] = 100.0 * i + k + 0.25;
-    s.n_vortices = 1000 + i;
+    for (std::size_t k = 0; k < std::size(k_history_columns); ++k) {
+        if (k_history_columns[k].real != nullptr)
+            s.*(k_history_columns[k].real) = 100.0 * i + static_cast<double>(k) + 0.25;
+        else
+            s.*(k_history_columns[k].integer) = 1000 + i;
+    }
     return s;
 }
 
-const char* const k_history_names[] = {"time",
-                                       "Hx",
-                                       "Hz",
-                                       "alpha",
-                                       "Hx_dot",
-                                       "Hz_dot",
-                                       "alpha_dot",
-                                       "Gamma_b",
-                                       "Fn",
-                                       "Ft",
-                                       "leading_edge_suction",
-                                       "M",
-                                       "lift",
-                                       "drag",
-                                       "Fn_rk",
-                                       "M_rk"};
+// The double columns a case without a gust writes, in the table's order.
+std::vector<std::string> real_history_names() {
+    std::vector<std::string> out;
+    for (const io::detail::HistoryColumn& column : k_history_columns)
+        if (column.real != nullptr && !column.gust_only) out.push_back(column.name);
+    return out;
+}
 
 struct Wake {
     double time;
@@ -259,9 +243,11 @@ TEST_CASE("case file: histories, wake and attributes read back through the C API
         char name[32] = {};
         H5DSget_scale_name(time.id, name, sizeof name);
         CHECK(std::string(name) == "time");
+        const std::vector<std::string> names = real_history_names();
+        REQUIRE(names.size() == 16);
         for (int k = 0; k < 16; ++k) {
-            INFO(k_history_names[k]);
-            Id dataset{H5Dopen2(file.id, k_history_names[k], H5P_DEFAULT), H5Dclose};
+            INFO(names[k]);
+            Id dataset{H5Dopen2(file.id, names[k].c_str(), H5P_DEFAULT), H5Dclose};
             REQUIRE(dataset.id >= 0);
             const std::vector<double> values = c_read<double>(dataset.id, H5T_NATIVE_DOUBLE);
             REQUIRE(values.size() == static_cast<std::size_t>(rows));
@@ -578,6 +564,9 @@ TEST_CASE("case file: xarray opens it with the netCDF4 (and h5netcdf) engines",
         writer.finish({model::CaseStatus::failed, "", 0}, metadata());
     }
     const fs::path script = dir / "check.py";
+    std::string python_names = "names = [";
+    for (const std::string& name : real_history_names()) python_names += "\"" + name + "\", ";
+    python_names += "]";
     std::ofstream(script) << R"PY(
 import sys
 import numpy as np
@@ -591,8 +580,7 @@ try:
     engines.append("h5netcdf")
 except ImportError:
     pass
-names = ["time", "Hx", "Hz", "alpha", "Hx_dot", "Hz_dot", "alpha_dot", "Gamma_b", "Fn", "Ft",
-         "leading_edge_suction", "M", "lift", "drag", "Fn_rk", "M_rk"]
+)PY" << python_names << R"PY(
 for engine in engines:
     with xr.open_dataset(case, engine=engine) as ds:
         assert dict(ds.sizes) == {"time": 11}, dict(ds.sizes)
@@ -653,4 +641,69 @@ print("netCDF-4 readers ok:", ", ".join(engines))
     INFO(output);
     CHECK(status == 0);
     if (!python_has("h5netcdf")) WARN("h5netcdf not installed: only the netCDF4 engine checked");
+}
+
+namespace {
+
+// The names of the root datasets of an open file (groups left out), in creation order.
+std::vector<std::string> root_datasets(hid_t file) {
+    std::vector<std::string> names;
+    const auto add = [](hid_t group, const char* name, const H5L_info_t*, void* data) -> herr_t {
+        const hid_t object = H5Oopen(group, name, H5P_DEFAULT);
+        if (object < 0) return -1;
+        if (H5Iget_type(object) == H5I_DATASET)
+            static_cast<std::vector<std::string>*>(data)->push_back(name);
+        H5Oclose(object);
+        return 0;
+    };
+    REQUIRE(H5Literate(file, H5_INDEX_CRT_ORDER, H5_ITER_INC, nullptr, add, &names) >= 0);
+    return names;
+}
+
+struct Rows final : model::Observer {
+    std::vector<model::HistorySample> rows;
+    void history(const model::HistorySample& s) override { rows.push_back(s); }
+    void wake(const model::WakeSnapshot&) override {}
+};
+
+} // namespace
+
+// A column the writer stores but the replay of a resumed case does not read back (the bug of
+// 4fe15ad: gust_velocity) fails here: every column is non-zero and distinct in every row, a
+// gust case writes all of them, and the replayed samples must equal the written ones in every
+// column of the table. The file's own dataset list must be the table's, so a dataset written
+// outside the table fails too (and history_columns.hpp's static_assert fails the build for a
+// HistorySample field without a column).
+TEST_CASE("case file: every history column the writer stores replays to the written sample",
+          "[io][case_writer][checkpoint]") {
+    const fs::path path = scratch("replay_columns") / "case.h5";
+    const int rows = 9;
+    write_case(path, rows, {.history_chunk = 4, .gust_velocity = true});
+
+    {
+        Id file{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
+        REQUIRE(file.id >= 0);
+        std::vector<std::string> table;
+        for (const io::detail::HistoryColumn& column : k_history_columns)
+            table.push_back(column.name);
+        CHECK(root_datasets(file.id) == table);
+    }
+
+    Rows replayed;
+    io::replay_case_file(path.string(), replayed);
+    REQUIRE(replayed.rows.size() == static_cast<std::size_t>(rows));
+    for (int i = 0; i < rows; ++i) {
+        const model::HistorySample written = sample(i);
+        const model::HistorySample& back = replayed.rows[static_cast<std::size_t>(i)];
+        for (const io::detail::HistoryColumn& column : k_history_columns) {
+            INFO("row " << i << ", column " << column.name);
+            if (column.integer != nullptr) {
+                CHECK(written.*(column.integer) != 0);
+                CHECK(back.*(column.integer) == written.*(column.integer));
+            } else {
+                CHECK(written.*(column.real) != 0.0);
+                CHECK(back.*(column.real) == written.*(column.real));
+            }
+        }
+    }
 }

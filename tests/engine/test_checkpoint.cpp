@@ -3,6 +3,7 @@
 // final state), through the library, the case file (HDF5) and the CLI; and the restarts that
 // are refused. Reference: the uninterrupted run itself; tolerance: none (exact equality).
 
+#include "src/io/history_columns.hpp"
 #include "support/cli_runner.hpp"
 
 #include "wakesweep/io/checkpoint_file.hpp"
@@ -52,42 +53,14 @@ bool same(const std::vector<double>& a, const std::vector<double>& b) {
            (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
 }
 
+// Every column of the case file's table (history_columns.hpp), bit for bit.
 bool same(const model::HistorySample& a, const model::HistorySample& b) {
-    const double x[] = {a.time,
-                        a.Hx,
-                        a.Hz,
-                        a.alpha,
-                        a.Hx_dot,
-                        a.Hz_dot,
-                        a.alpha_dot,
-                        a.Gamma_b,
-                        a.Fn,
-                        a.Ft,
-                        a.leading_edge_suction,
-                        a.M,
-                        a.lift,
-                        a.drag,
-                        a.Fn_rk,
-                        a.M_rk};
-    const double y[] = {b.time,
-                        b.Hx,
-                        b.Hz,
-                        b.alpha,
-                        b.Hx_dot,
-                        b.Hz_dot,
-                        b.alpha_dot,
-                        b.Gamma_b,
-                        b.Fn,
-                        b.Ft,
-                        b.leading_edge_suction,
-                        b.M,
-                        b.lift,
-                        b.drag,
-                        b.Fn_rk,
-                        b.M_rk};
-    for (std::size_t i = 0; i < std::size(x); ++i)
-        if (!same(x[i], y[i])) return false;
-    return a.n_vortices == b.n_vortices && same(a.gust_velocity, b.gust_velocity);
+    for (const io::detail::HistoryColumn& column : io::detail::k_history_columns) {
+        if (column.integer != nullptr ? a.*(column.integer) != b.*(column.integer)
+                                      : !same(a.*(column.real), b.*(column.real)))
+            return false;
+    }
+    return true;
 }
 
 bool same(const model::Checkpoint& a, const model::Checkpoint& b) {
@@ -431,9 +404,9 @@ TEST_CASE("checkpoint: wakesweep case --restart equals the run in one go, bit fo
     std::size_t first = 0;
     while (first < t.size() && t[first] < 0.1 - 1e-12) ++first;
     REQUIRE(first < t.size());
-    for (const char* name :
-         {"time", "Hx", "Hz", "alpha", "Hx_dot", "Hz_dot", "alpha_dot", "Gamma_b", "Fn", "Ft",
-          "leading_edge_suction", "M", "lift", "drag", "Fn_rk", "M_rk"}) {
+    for (const io::detail::HistoryColumn& column : io::detail::k_history_columns) {
+        if (column.real == nullptr || column.gust_only) continue; // no gust in this case
+        const char* name = column.name;
         INFO(name);
         const std::vector<double> a = full.open_dataset(name).read<double>();
         const std::vector<double> b = next.open_dataset(name).read<double>();
