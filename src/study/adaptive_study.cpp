@@ -1,47 +1,13 @@
 #include "wakesweep/study/adaptive_study.hpp"
 
+#include "byte_buffer.hpp"
+
 #include <cstdint>
-#include <cstring>
 #include <stdexcept>
-#include <type_traits>
 
 namespace wakesweep::study {
 
 namespace {
-
-template <class T>
-void put(std::string& out, const T& value) {
-    static_assert(std::is_trivially_copyable_v<T>);
-    out.append(reinterpret_cast<const char*>(&value), sizeof(T));
-}
-
-class Reader {
-  public:
-    explicit Reader(const std::string& bytes) : m_bytes(bytes) {}
-    template <class T>
-    T get() {
-        static_assert(std::is_trivially_copyable_v<T>);
-        need(sizeof(T));
-        T value;
-        std::memcpy(&value, m_bytes.data() + m_pos, sizeof(T));
-        m_pos += sizeof(T);
-        return value;
-    }
-    std::string get_string(std::size_t n) {
-        need(n);
-        std::string s = m_bytes.substr(m_pos, n);
-        m_pos += n;
-        return s;
-    }
-    bool at_end() const { return m_pos == m_bytes.size(); }
-
-  private:
-    void need(std::size_t n) const {
-        if (m_pos + n > m_bytes.size()) throw std::runtime_error("decode_rows: truncated bytes");
-    }
-    const std::string& m_bytes;
-    std::size_t m_pos = 0;
-};
 
 // The root's rows on every rank (the root's own are returned as they are).
 std::vector<std::optional<CaseResult>> share(std::vector<std::optional<CaseResult>> rows,
@@ -69,39 +35,30 @@ std::vector<CaseResult> client_rows(const std::vector<std::optional<CaseResult>>
 
 } // namespace
 
+// Per row: a present flag (uint8), then the row as the MPI farm sends one (put_result) and its
+// measures (a uint64 count and the values).
 std::string encode_rows(std::span<const std::optional<CaseResult>> rows) {
-    std::string out;
-    put(out, static_cast<std::uint64_t>(rows.size()));
+    detail::ByteWriter out;
+    out.put(static_cast<std::uint64_t>(rows.size()));
     for (const std::optional<CaseResult>& r : rows) {
-        put(out, static_cast<std::uint8_t>(r ? 1 : 0));
+        out.put(static_cast<std::uint8_t>(r ? 1 : 0));
         if (!r) continue;
-        put(out, static_cast<std::uint64_t>(r->index));
-        put(out, static_cast<std::int32_t>(r->status));
-        put(out, r->wall_time);
-        put(out, r->steps);
-        put(out, static_cast<std::uint64_t>(r->message.size()));
-        out += r->message;
-        visit_metrics(r->metrics, [&](const MetricInfo&, double value) { put(out, value); });
-        put(out, static_cast<std::uint64_t>(r->measures.size()));
-        for (const double value : r->measures) put(out, value);
+        out.put_result(*r);
+        out.put(static_cast<std::uint64_t>(r->measures.size()));
+        for (const double value : r->measures) out.put(value);
     }
-    return out;
+    return out.take();
 }
 
 std::vector<std::optional<CaseResult>> decode_rows(const std::string& bytes) {
-    Reader in(bytes);
-    std::vector<std::optional<CaseResult>> rows(in.get<std::uint64_t>());
+    detail::ByteReader in(bytes, "decode_rows");
+    // Counts are checked against the bytes left (a row takes at least its flag byte, a measure
+    // 8 bytes) before they size anything.
+    std::vector<std::optional<CaseResult>> rows(in.get_count(1, "rows"));
     for (std::optional<CaseResult>& row : rows) {
         if (in.get<std::uint8_t>() == 0) continue;
-        CaseResult r;
-        r.index = static_cast<std::size_t>(in.get<std::uint64_t>());
-        r.status = static_cast<model::CaseStatus>(in.get<std::int32_t>());
-        r.wall_time = in.get<double>();
-        r.steps = in.get<std::int64_t>();
-        r.message = in.get_string(static_cast<std::size_t>(in.get<std::uint64_t>()));
-        visit_metrics(r.metrics,
-                      [&](const MetricInfo&, double& value) { value = in.get<double>(); });
-        r.measures.resize(static_cast<std::size_t>(in.get<std::uint64_t>()));
+        CaseResult r = in.get_result();
+        r.measures.resize(in.get_count(sizeof(double), "measures"));
         for (double& value : r.measures) value = in.get<double>();
         row = std::move(r);
     }

@@ -1,6 +1,8 @@
 // The MPI master-worker farm (protocol in mpi_farm.hpp). The only file that sees <mpi.h>.
 #include "wakesweep/study/mpi_farm.hpp"
 
+#include "byte_buffer.hpp"
+
 // The C API only: without these, Open MPI's and MPICH's mpi.h pull in the deprecated C++
 // bindings, which need libmpi_cxx (only MPI::MPI_C is linked).
 #define OMPI_SKIP_MPICXX 1
@@ -11,12 +13,10 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
-#include <cstring>
 #include <deque>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
-#include <type_traits>
 
 namespace wakesweep::study {
 
@@ -35,69 +35,12 @@ void check(int rc, const char* call) {
     }
 }
 
-// Flat byte buffers of trivially copyable fields (the ranks are one build on one kind of node).
-class Packer {
+// Messages are flat byte buffers (byte_buffer.hpp).
+using Packer = detail::ByteWriter;
+
+class Unpacker : public detail::ByteReader {
   public:
-    template <class T>
-    void put(T value) {
-        static_assert(std::is_trivially_copyable_v<T>);
-        const auto* p = reinterpret_cast<const char*>(&value);
-        m_bytes.append(p, sizeof(T));
-    }
-    void put_string(const std::string& s) {
-        put(static_cast<std::uint64_t>(s.size()));
-        m_bytes.append(s);
-    }
-    void put_result(const CaseResult& r) {
-        put(static_cast<std::uint64_t>(r.index));
-        put(static_cast<std::int32_t>(r.status));
-        put(r.wall_time);
-        put(r.steps);
-        put_string(r.message);
-        visit_metrics(r.metrics, [&](const MetricInfo&, double value) { put(value); });
-    }
-    const std::string& bytes() const noexcept { return m_bytes; }
-
-  private:
-    std::string m_bytes;
-};
-
-class Unpacker {
-  public:
-    explicit Unpacker(const std::string& bytes) : m_bytes(bytes) {}
-    template <class T>
-    T get() {
-        static_assert(std::is_trivially_copyable_v<T>);
-        need(sizeof(T));
-        T value;
-        std::memcpy(&value, m_bytes.data() + m_pos, sizeof(T));
-        m_pos += sizeof(T);
-        return value;
-    }
-    std::string get_string() {
-        const auto n = static_cast<std::size_t>(get<std::uint64_t>());
-        need(n);
-        std::string s = m_bytes.substr(m_pos, n);
-        m_pos += n;
-        return s;
-    }
-    CaseResult get_result() {
-        CaseResult r;
-        r.index = static_cast<std::size_t>(get<std::uint64_t>());
-        r.status = static_cast<model::CaseStatus>(get<std::int32_t>());
-        r.wall_time = get<double>();
-        r.steps = get<std::int64_t>();
-        r.message = get_string();
-        visit_metrics(r.metrics, [&](const MetricInfo&, double& value) { value = get<double>(); });
-        return r;
-    }
-
-  private:
-    void need(std::size_t n) const {
-        if (m_pos + n > m_bytes.size()) throw std::runtime_error("truncated MPI farm message");
-    }
-    const std::string& m_bytes;
-    std::size_t m_pos = 0;
+    explicit Unpacker(const std::string& bytes) : ByteReader(bytes, "MPI farm message") {}
 };
 
 void send(const std::string& bytes, int destination, int tag) {

@@ -11,10 +11,12 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <map>
 #include <random>
+#include <string>
 #include <thread>
 
 using namespace wakesweep;
@@ -221,6 +223,61 @@ TEST_CASE("adaptive driver: rows cross the ranks bit for bit", "[unit][adaptive_
         CHECK(std::memcmp(&v, &want[i++], sizeof(double)) == 0); // NaN payloads too
     });
     CHECK_THROWS_AS(decode_rows(encode_rows(rows).substr(0, 20)), std::runtime_error);
+}
+
+namespace {
+
+// bytes with the uint64 at `offset` replaced by `value`.
+std::string with_u64(std::string bytes, std::size_t offset, std::uint64_t value) {
+    std::memcpy(bytes.data() + offset, &value, sizeof value);
+    return bytes;
+}
+
+bool throws_naming(const std::string& bytes, const std::string& part) {
+    try {
+        decode_rows(bytes);
+    } catch (const std::runtime_error& e) {
+        INFO(e.what());
+        return std::string(e.what()).find(part) != std::string::npos;
+    }
+    return false;
+}
+
+} // namespace
+
+// The bytes come from the root's own broadcast, but a truncated or corrupt buffer must stop
+// with an error, not size a vector by a wild count or read past the end (ASan/UBSan run the
+// unit tests in .ci/run, so an out-of-bounds read fails there too).
+TEST_CASE("adaptive driver: decode_rows refuses truncated bytes and counts past the end",
+          "[unit][adaptive_study]") {
+    std::vector<std::optional<CaseResult>> rows(2);
+    rows[0] = CaseResult{};
+    rows[0]->message = "a message";
+    rows[0]->measures = {1.5, -2.5, 3.5};
+    const std::string bytes = encode_rows(rows);
+    REQUIRE(decode_rows(bytes).size() == 2);
+
+    // Every proper prefix throws (none reads out of bounds).
+    for (std::size_t n = 0; n < bytes.size(); ++n) {
+        INFO("prefix of " << n << " of " << bytes.size() << " bytes");
+        CHECK_THROWS_AS(decode_rows(bytes.substr(0, n)), std::runtime_error);
+    }
+    CHECK(throws_naming(bytes + "x", "trailing bytes"));
+
+    // The measures count of row 0 sits before its 3 values and row 1's flag byte.
+    const std::size_t measures_at = bytes.size() - 1 - 3 * sizeof(double) - sizeof(std::uint64_t);
+    std::uint64_t stored = 0;
+    std::memcpy(&stored, bytes.data() + measures_at, sizeof stored);
+    REQUIRE(stored == 3);
+    CHECK(throws_naming(with_u64(bytes, measures_at, 4), "measures"));
+    CHECK(throws_naming(with_u64(bytes, measures_at, std::uint64_t{1} << 61), "measures"));
+    CHECK(throws_naming(with_u64(bytes, measures_at, ~std::uint64_t{0}), "measures"));
+    // A wild row count, and a message length that would wrap pos + n around.
+    CHECK(throws_naming(with_u64(bytes, 0, std::uint64_t{1} << 62), "rows"));
+    const std::size_t message_at = 8 + 1 + 8 + 4 + 8 + 8;
+    std::memcpy(&stored, bytes.data() + message_at, sizeof stored);
+    REQUIRE(stored == rows[0]->message.size());
+    CHECK(throws_naming(with_u64(bytes, message_at, ~std::uint64_t{0} - 4), "text"));
 }
 
 namespace {
