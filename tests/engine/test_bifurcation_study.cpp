@@ -63,16 +63,6 @@ std::size_t column(const std::vector<std::vector<std::string>>& csv, const std::
     return 0;
 }
 
-std::map<std::string, ino_t> inodes(const fs::path& out) {
-    std::map<std::string, ino_t> m;
-    for (const auto& e : fs::directory_iterator(out / "cases")) {
-        struct stat st {};
-        if (e.path().extension() == ".h5" && ::stat(e.path().c_str(), &st) == 0)
-            m[e.path().filename().string()] = st.st_ino;
-    }
-    return m;
-}
-
 } // namespace
 
 TEST_CASE("a bifurcation study continues its branches case by case, writes group bifurcation and "
@@ -153,17 +143,17 @@ TEST_CASE("a bifurcation study continues its branches case by case, writes group
             CHECK(d.is_attached(step, 2));
         }
         // The index's rows are the segments, with the parameter and solver.t_end as columns.
-        CHECK(index.open_dataset("flow.u_inf").size() == inodes(out).size());
-        CHECK(index.open_dataset("solver.t_end").size() == inodes(out).size());
+        CHECK(index.open_dataset("flow.u_inf").size() == test::case_inodes(out).size());
+        CHECK(index.open_dataset("solver.t_end").size() == test::case_inodes(out).size());
     }
 
     // Resume: nothing runs again, the same map.
-    const auto before = inodes(out);
+    const auto before = test::case_inodes(out);
     const std::string map_before = test::read_text(out / "bifurcation.csv");
     const test::CliResult second = run_cli(args);
     INFO(second.output);
     REQUIRE(second.code == 0);
-    CHECK(inodes(out) == before);
+    CHECK(test::case_inodes(out) == before);
     CHECK(test::read_text(out / "bifurcation.csv") == map_before);
 
     // The last case of the down branch lost: a resume runs it again and keeps the others.
@@ -174,7 +164,7 @@ TEST_CASE("a bifurcation study continues its branches case by case, writes group
     REQUIRE(third.code == 0);
     CHECK(test::read_text(out / "bifurcation.csv") == map_before);
     CHECK(fs::exists(out / "cases" / lost));
-    auto kept = inodes(out), kept_before = before;
+    auto kept = test::case_inodes(out), kept_before = before;
     kept.erase(lost), kept_before.erase(lost);
     CHECK(kept == kept_before);
 

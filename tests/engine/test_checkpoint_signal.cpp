@@ -4,6 +4,7 @@
 // the checkpoint, not from t = 0; the final file equals the uninterrupted run's, every dataset
 // and the checkpoint bit for bit. Reference: the uninterrupted run; tolerance: none.
 
+#include "src/io/history_columns.hpp"
 #include "support/cli_runner.hpp"
 
 #include "wakesweep/io/case_writer.hpp"
@@ -12,10 +13,7 @@
 
 #include <catch2/catch.hpp>
 
-#include <fcntl.h>
 #include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cstring>
@@ -27,6 +25,8 @@
 
 namespace fs = std::filesystem;
 using namespace wakesweep;
+using test::find_case;
+using test::same_bits;
 
 namespace {
 
@@ -47,80 +47,24 @@ constexpr const char* k_study =
     "  list:\n"
     "    - {flow.u_inf: 20.0}\n";
 
-pid_t spawn_run(const fs::path& study, const fs::path& out, const fs::path& log) {
-    std::vector<std::string> args = {WAKESWEEP_CLI, "run", study.string(), "-o", out.string(),
-                                     "-j",          "1"};
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-        const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        ::dup2(fd, 1);
-        ::dup2(fd, 2);
-        ::execv(argv[0], argv.data());
-        ::_exit(127);
-    }
-    return pid;
-}
-
-int wait_exit(pid_t pid) {
-    int status = 0;
-    ::waitpid(pid, &status, 0);
-    if (WIFEXITED(status)) return WEXITSTATUS(status);
-    if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
-    return -1;
-}
-
-// The one case file (or .part) of DIR/cases with this extension, or "".
-fs::path find_case(const fs::path& out, const std::string& suffix) {
-    std::error_code ec;
-    if (!fs::exists(out / "cases", ec)) return {};
-    for (const auto& e : fs::directory_iterator(out / "cases", ec)) {
-        const std::string name = e.path().filename().string();
-        if (name.size() > suffix.size() && name.ends_with(suffix)) return e.path();
-    }
-    return {};
-}
-
-template <class T>
-bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
-    return a.size() == b.size() &&
-           (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
-}
-
 // Every dataset (and the checkpoint's attributes) of `a` equals that of `b`, bit for bit.
 void require_same_datasets(const fs::path& a, const fs::path& b) {
     const io::hdf5::File fa = io::hdf5::File::open_read_only(a.string());
     const io::hdf5::File fb = io::hdf5::File::open_read_only(b.string());
-    for (const char* name : {"time",
-                             "Hx",
-                             "Hz",
-                             "alpha",
-                             "Hx_dot",
-                             "Hz_dot",
-                             "alpha_dot",
-                             "Gamma_b",
-                             "Fn",
-                             "Ft",
-                             "leading_edge_suction",
-                             "M",
-                             "lift",
-                             "drag",
-                             "Fn_rk",
-                             "M_rk",
-                             "wake/time",
-                             "wake/x",
-                             "wake/z",
-                             "wake/gamma",
-                             "checkpoint/x",
-                             "checkpoint/z",
-                             "checkpoint/gamma"}) {
+    std::vector<std::string> reals = {"wake/time",       "wake/x",       "wake/z",
+                                      "wake/gamma",      "checkpoint/x", "checkpoint/z",
+                                      "checkpoint/gamma"};
+    std::vector<std::string> integers = {"wake/count"};
+    for (const io::detail::HistoryColumn& column : io::detail::k_history_columns) {
+        if (column.gust_only) continue; // no gust in this study
+        (column.real != nullptr ? reals : integers).push_back(column.name);
+    }
+    for (const std::string& name : reals) {
         INFO(name);
         REQUIRE(
             same_bits(fa.open_dataset(name).read<double>(), fb.open_dataset(name).read<double>()));
     }
-    for (const char* name : {"n_vortices", "wake/count"}) {
+    for (const std::string& name : integers) {
         INFO(name);
         REQUIRE(same_bits(fa.open_dataset(name).read<std::int64_t>(),
                           fb.open_dataset(name).read<std::int64_t>()));
@@ -159,7 +103,8 @@ TEST_CASE("SIGTERM mid-case: the checkpoint is written and the next run continue
     // Stopped once its .part has grown past its skeleton (a chunk of the wake written), so the
     // signal lands inside the case whatever the machine's speed.
     const fs::path out = dir / "out";
-    const pid_t pid = spawn_run(study, out, dir / "interrupted.log");
+    const pid_t pid = test::spawn_cli({"run", study.string(), "-o", out.string(), "-j", "1"},
+                                      dir / "interrupted.log");
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
     std::uintmax_t skeleton = 0;
     bool progressed = false;
@@ -175,7 +120,7 @@ TEST_CASE("SIGTERM mid-case: the checkpoint is written and the next run continue
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
     ::kill(pid, SIGTERM);
-    const int code = wait_exit(pid);
+    const int code = test::wait_exit(pid);
     const std::string log = test::read_text(dir / "interrupted.log");
     INFO(log);
     REQUIRE(progressed);

@@ -17,8 +17,6 @@
 #include <signal.h>
 #include <sys/file.h>
 #include <sys/mount.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -35,6 +33,7 @@
 
 namespace fs = std::filesystem;
 using namespace wakesweep;
+using test::case_files;
 
 namespace {
 
@@ -42,42 +41,13 @@ fs::path scratch(const std::string& name) {
     return test::scratch_dir("robustness", name);
 }
 
-struct Result {
-    int code = -1; // exit code, 128 + signal when killed
-    std::string output;
-};
+using Result = test::CliResult; // code 128 + the signal when one killed it
 
-// `wakesweep ARGS` in `cwd` (fork + exec), stdout and stderr captured; file_limit > 0 sets
-// RLIMIT_FSIZE (bytes) with SIGXFSZ ignored, so a write past it fails with EFBIG.
+// `wakesweep ARGS` in `cwd`, stdout and stderr captured; file_limit > 0 sets RLIMIT_FSIZE
+// (bytes) with SIGXFSZ ignored, so a write past it fails with EFBIG.
 Result run(const std::vector<std::string>& arguments, const fs::path& cwd = {},
            long file_limit = 0) {
-    const fs::path log = fs::path(WAKESWEEP_BINARY_DIR) / "test-output" / "robustness" /
-                         ("log-" + std::to_string(::getpid()) + ".txt");
-    std::vector<std::string> copy = arguments;
-    std::string program = WAKESWEEP_CLI;
-    std::vector<char*> argv{program.data()};
-    for (std::string& a : copy) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-        const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        ::dup2(fd, 1);
-        ::dup2(fd, 2);
-        if (!cwd.empty() && ::chdir(cwd.c_str()) != 0) ::_exit(126);
-        if (file_limit > 0) {
-            ::signal(SIGXFSZ, SIG_IGN);
-            const rlimit limit{static_cast<rlim_t>(file_limit), static_cast<rlim_t>(file_limit)};
-            ::setrlimit(RLIMIT_FSIZE, &limit);
-        }
-        ::execv(program.c_str(), argv.data());
-        ::_exit(127);
-    }
-    int status = 0;
-    ::waitpid(pid, &status, 0);
-    Result r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    r.output = test::read_text(log);
-    return r;
+    return test::run_cli_process("robustness", arguments, {cwd, file_limit});
 }
 
 // Short cases of the paper's section (20 steps); `extra` is appended to the sweep's grid.
@@ -108,14 +78,6 @@ std::vector<std::string> parts(const fs::path& dir) {
     for (const auto& e : fs::recursive_directory_iterator(dir))
         if (e.path().string().ends_with(".part")) out.push_back(e.path().string());
     return out;
-}
-
-std::set<std::string> case_files(const fs::path& out) {
-    std::set<std::string> names;
-    if (!fs::exists(out / "cases")) return names;
-    for (const auto& e : fs::directory_iterator(out / "cases"))
-        if (e.path().extension() == ".h5") names.insert(e.path().filename().string());
-    return names;
 }
 
 // The datasets of a case file that hold results, by name (what must not depend on how a

@@ -11,10 +11,7 @@
 
 #include <catch2/catch.hpp>
 
-#include <fcntl.h>
 #include <signal.h>
-#include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -30,6 +27,7 @@
 
 namespace fs = std::filesystem;
 using namespace wakesweep;
+using test::case_files;
 
 namespace {
 
@@ -65,52 +63,6 @@ using Result = test::CliResult;
 
 Result run_cli(const std::string& arguments) {
     return test::run_cli("study_cli", arguments);
-}
-
-// A `wakesweep` child process (fork + exec), output to `log`.
-pid_t spawn(const std::vector<std::string>& arguments, const fs::path& log) {
-    std::vector<char*> argv;
-    std::string program = WAKESWEEP_CLI;
-    argv.push_back(program.data());
-    std::vector<std::string> copy = arguments;
-    for (std::string& a : copy) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-        const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        ::dup2(fd, 1);
-        ::dup2(fd, 2);
-        ::execv(program.c_str(), argv.data());
-        ::_exit(127);
-    }
-    return pid;
-}
-
-int wait_exit(pid_t pid) {
-    int status = 0;
-    ::waitpid(pid, &status, 0);
-    if (WIFEXITED(status)) return WEXITSTATUS(status);
-    if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
-    return -1;
-}
-
-// Final case files (no .part) in DIR/cases.
-std::set<std::string> case_files(const fs::path& out) {
-    std::set<std::string> names;
-    if (!fs::exists(out / "cases")) return names;
-    for (const auto& e : fs::directory_iterator(out / "cases"))
-        if (e.path().extension() == ".h5") names.insert(e.path().filename().string());
-    return names;
-}
-
-// Inode of each final case file: a rewrite (.part renamed over it) changes it.
-std::map<std::string, ino_t> inodes(const fs::path& out) {
-    std::map<std::string, ino_t> m;
-    for (const std::string& name : case_files(out)) {
-        struct stat st {};
-        if (::stat((out / "cases" / name).c_str(), &st) == 0) m[name] = st.st_ino;
-    }
-    return m;
 }
 
 // summary.csv as rows of fields (RFC 4180 quotes), header first.
@@ -246,13 +198,13 @@ TEST_CASE("run writes the outputs, a second run resumes without re-running anyth
     CHECK(info.numbers.count("metrics.Hz_steady") == 1);
     CHECK(info.numbers.count("wall_time") == 1);
 
-    const auto before = inodes(out);
+    const auto before = test::case_inodes(out);
     const std::string csv_before = test::read_text(out / "summary.csv");
     const Result second = run_cli(args);
     INFO(second.output);
     CHECK(second.code == 0);
     CHECK(second.output.find("0 ran, 6 skipped") != std::string::npos);
-    CHECK(inodes(out) == before);                              // no file rewritten
+    CHECK(test::case_inodes(out) == before);                   // no file rewritten
     CHECK(test::read_text(out / "summary.csv") == csv_before); // same index
 
     // The index is rebuilt from the case files when missing.
@@ -272,7 +224,7 @@ TEST_CASE("run writes the outputs, a second run resumes without re-running anyth
 
     // --force runs every case again.
     CHECK(run_cli(args + " --force").code == 0);
-    for (const auto& [name, inode] : inodes(out)) CHECK(before.at(name) != inode);
+    for (const auto& [name, inode] : test::case_inodes(out)) CHECK(before.at(name) != inode);
 }
 
 TEST_CASE("a corrupt or foreign case file is not trusted and its case runs again", "[cli][study]") {
@@ -288,12 +240,12 @@ TEST_CASE("a corrupt or foreign case file is not trusted and its case runs again
     std::ofstream(out / "cases" / names[0], std::ios::trunc) << "not an HDF5 file";
     fs::copy_file(out / "cases" / names[2], out / "cases" / names[1],
                   fs::copy_options::overwrite_existing);
-    const auto before = inodes(out);
+    const auto before = test::case_inodes(out);
     const Result again = run_cli(args);
     INFO(again.output);
     CHECK(again.code == 0);
     CHECK(again.output.find("2 ran, 2 skipped") != std::string::npos);
-    const auto after = inodes(out);
+    const auto after = test::case_inodes(out);
     CHECK(after.at(names[0]) != before.at(names[0]));
     CHECK(after.at(names[1]) != before.at(names[1]));
     CHECK(after.at(names[2]) == before.at(names[2]));
@@ -345,14 +297,14 @@ int interrupt_study(const fs::path& dir, int signal, std::size_t wanted,
     const fs::path study =
         write_study(dir, study_text(1.0, 4e-3, "[6.0, 8.0, 10.0, 12.0, 14.0, 16.0]"));
     const fs::path out = dir / "out";
-    const pid_t pid = spawn({"run", study.string(), "-o", out.string(), "-j", "2"},
-                            dir / ("run-" + std::to_string(signal) + ".log"));
+    const pid_t pid = test::spawn_cli({"run", study.string(), "-o", out.string(), "-j", "2"},
+                                      dir / ("run-" + std::to_string(signal) + ".log"));
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
     while (case_files(out).size() < wanted && std::chrono::steady_clock::now() < deadline)
         std::this_thread::sleep_for(std::chrono::milliseconds(2));
     ::kill(pid, signal);
-    const int code = wait_exit(pid);
-    final_at_signal = inodes(out);
+    const int code = test::wait_exit(pid);
+    final_at_signal = test::case_inodes(out);
     return code;
 }
 
@@ -398,7 +350,7 @@ TEST_CASE("SIGTERM stops a running study resumably (exit 3), the resume runs the
     CHECK(resume.code == 0);
     CHECK(resume.output.find(std::to_string(not_final) + " ran, " +
                              std::to_string(done_first.size()) + " skipped") != std::string::npos);
-    const auto after = inodes(out);
+    const auto after = test::case_inodes(out);
     CHECK(after.size() == 12);
     for (const std::string& name : done_first) CHECK(after.at(name) == at_signal.at(name));
     for (const auto& [id, status] : statuses(out)) CHECK(final_status(status));
@@ -426,7 +378,7 @@ TEST_CASE("after SIGKILL no case file is trusted wrongly, the resume completes t
     CHECK(resume.code == 0);
     CHECK(resume.output.find(std::to_string(12 - trusted.size()) + " ran, " +
                              std::to_string(trusted.size()) + " skipped") != std::string::npos);
-    const auto after = inodes(out);
+    const auto after = test::case_inodes(out);
     CHECK(after.size() == 12);
     for (const std::string& name : trusted) CHECK(after.at(name) == at_signal.at(name));
     const auto s = statuses(out);
@@ -515,12 +467,12 @@ TEST_CASE("a flutter study searches each point with ordinary cases and resumes w
         CHECK(linear[0] == Approx(23.6385).epsilon(1e-5));
     }
     // Resume: the same rounds find every evaluation done.
-    const auto before = inodes(out);
+    const auto before = test::case_inodes(out);
     const std::string csv_before = test::read_text(out / "flutter.csv");
     const Result second = run_cli(args);
     INFO(second.output);
     CHECK(second.code == 0);
-    for (const auto& [name, inode] : inodes(out)) CHECK(before.at(name) == inode);
+    for (const auto& [name, inode] : test::case_inodes(out)) CHECK(before.at(name) == inode);
     CHECK(test::read_text(out / "flutter.csv") == csv_before);
     // A flutter study is not sharded (each round needs the one before).
     CHECK(run_cli(args + " --shard 1/2").code == 2);
