@@ -134,6 +134,12 @@ CycleMeasures from_values(std::span<const double> v) {
     return m;
 }
 
+BifurcationStepTime expected_step_time(const BifurcationSettings& settings,
+                                       const model::CaseSpec& point) {
+    const double segment = static_cast<double>(settings.cycles) / reference_frequency(point);
+    return {std::min(2.0 * segment, settings.max_time), settings.max_time};
+}
+
 BifurcationStudy::BifurcationStudy(std::vector<std::vector<model::CaseSpec>> points,
                                    const BifurcationSettings& settings)
     : m_points(std::move(points)), m_settings(settings) {

@@ -1,20 +1,121 @@
 #include "wakesweep/study/cost.hpp"
 
+#include "wakesweep/model/wake_sums.hpp"
+
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <limits>
+#include <vector>
 
 namespace wakesweep::study {
 
 namespace {
-// Fitted to the paper's section at dt = 1e-3..2e-3 on the shared 2-core machine: 200 to
-// 1200-step cases one at a time (free and flat wake), and the default study's 1000- and
-// 2000-step cases two at a time (-j 2, where they share the caches and run ~1.5x slower);
-// within about 30 % of both, which is what ranking and ETAs need.
-constexpr double k_c0 = 2.0e-3;      // start-up of a case [s]
-constexpr double k_c2_free = 7.0e-7; // per step and vortex, free wake [s]
-constexpr double k_c3_free = 5.5e-9; // per vortex pair and step, free wake [s]
-constexpr double k_c2_flat = 0.9e-6; // per step and vortex, flat wake [s]
+
+// clang-format off
+// Fitted (least squares in relative error) to the CPU time of `wakesweep case` runs on the
+// 2-core AMD EPYC (Zen 5) development machine, 17 Dec 2026, under the load of other builds
+// (load average 10-13), native ISA (AVX-512), one kernel thread (solver.threads 1,
+// OMP_NUM_THREADS=1), best of two for the short ones: the seed section on springs at
+// 23 m/s, dt = 2 ms. Measured [s] (model):
+//   direct, full wake:  500 / 1000 / 2000 / 3000 steps   0.25 / 1.47 / 7.14 / 20.2  (0.23 / 1.22 / 7.17 / 21.4)
+//   fmm, full wake:     1000 / 2000 / 4000 steps         2.07 / 6.05 / 28.4         (1.95 / 6.84 / 25.5)
+//   auto, full wake:    3000 steps                       15.5                       (13.9)
+//   far wake D = 5:     3 / 10 / 20 s (auto)             0.32 / 1.22 / 3.09         (0.32 / 1.32 / 3.39)
+//                       10 s at 10 m/s (auto)            2.51                       (2.72)
+//                       10 s (direct)                    1.54                       (1.32)
+//   flat wake:          1000 / 4000 steps                0.60 / 19.8                (fitted exactly)
+// The direct and FMM fits cross at N = 1194 vortices, where model::wake_fmm_preferred
+// switches (1200). `plan` scales all of them by its probe or by finished cases.
+constexpr double k_c0 = 2.0e-3;                 // start-up of a case [s]
+constexpr double k_flat_per_vortex = 7.6e-7;    // per step and vortex, flat wake [s]
+constexpr double k_flat_per_pair = 6.4e-10;     // per step and vortex pair, flat wake [s]
+constexpr double k_per_vortex = 1.26e-6;        // per step and vortex, free wake, direct [s]
+constexpr double k_per_pair = 1.74e-9;          // per step and vortex pair, free wake, direct [s]
+constexpr double k_fmm_per_step = 4.6e-4;       // per step, FMM trees and parallel regions [s]
+constexpr double k_fmm_per_vortex = 2.95e-6;    // per step and vortex, FMM [s]
+// The far wake's amalgamated part before the sign changes add to it, in D / spacing: the
+// counts of the runs above (n_vortices at the end: 150, 205, 277 at 23 m/s, 353 at 10 m/s;
+// model 156, 208, 283, 347).
+constexpr double k_far_base = 0.5;
+// clang-format on
+
+bool uses_fmm(const model::CaseSpec& spec, double vortices) {
+    switch (spec.solver.kernel) {
+    case model::KernelKind::fmm:
+        return true;
+    case model::KernelKind::automatic:
+        return model::wake_fmm_preferred(static_cast<std::size_t>(std::max(vortices, 0.0)));
+    case model::KernelKind::direct:
+    case model::KernelKind::reference:
+        break;
+    }
+    return false;
+}
+
+// The cost of one step with N wake vortices [s], with the FMM or the direct sums.
+double step_cost(const model::CaseSpec& spec, double n, bool fmm) {
+    if (spec.solver.wake == model::WakeModel::flat)
+        return k_flat_per_vortex * n + k_flat_per_pair * n * n;
+    if (fmm) return k_fmm_per_step + k_fmm_per_vortex * n;
+    return k_per_vortex * n + k_per_pair * n * n;
+}
+
+// Sign changes of the shed circulation come twice per cycle of the motion [1/s].
+double sign_changes_per_second(const model::CaseSpec& spec) {
+    const model::MotionSpec& m = spec.motion;
+    if (m.type == model::MotionType::aeroelastic)
+        return spec.section.f_z_hz + spec.section.f_alpha_hz; // 2 x their mean
+    double f = 0.0;
+    if (m.pitch.amplitude_deg != 0.0) f = std::max(f, std::abs(m.pitch.frequency_hz));
+    if (m.plunge.amplitude != 0.0) f = std::max(f, std::abs(m.plunge.frequency_hz));
+    return 2.0 * f;
+}
+
+// The far wake's pieces in steps: n_D (shed within D chords), and the steps after n_D from
+// which the amalgamated part is at its bound a + 2 f t (before: every vortex beyond D kept
+// while fewer than the bound). Infinite when the far wake is off.
+struct FarWake {
+    double near = std::numeric_limits<double>::infinity();
+    double base = 0.0;                                     // a [vortices]
+    double growth = 0.0;                                   // 2 f dt [vortices per step]
+    double kept = std::numeric_limits<double>::infinity(); // steps beyond n_D before the bound
+};
+
+FarWake far_wake(const model::CaseSpec& spec) {
+    FarWake w;
+    const model::FarWakeSpec& fw = spec.solver.far_wake;
+    const double u = std::abs(spec.flow.u_inf), dt = spec.solver.dt;
+    if (!(fw.distance > 0.0) || !(u > 0.0) || !(dt > 0.0) || !(fw.spacing > 0.0)) return w;
+    w.near = fw.distance * spec.section.chord / (u * dt);
+    w.base = k_far_base * fw.distance / fw.spacing;
+    w.growth = sign_changes_per_second(spec) * dt;
+    // m = base + growth m: every vortex beyond D kept until then (growth < 1: fewer than one
+    // sign change per step).
+    w.kept = w.growth < 1.0 ? w.base / (1.0 - w.growth) : std::numeric_limits<double>::infinity();
+    return w;
+}
+
+double vortices(const FarWake& w, double k) {
+    if (k <= w.near) return k + 1.0;
+    const double beyond = k - w.near;
+    return w.near + 1.0 + std::min(beyond, w.base + w.growth * beyond);
+}
+
+// The smallest vortex count from which the auto rule takes the FMM (it is monotone in n).
+double fmm_crossover() {
+    static const double crossover = [] {
+        std::size_t lo = 0, hi = std::size_t{1} << 40;
+        if (!model::wake_fmm_preferred(hi)) return std::numeric_limits<double>::infinity();
+        while (hi - lo > 1) {
+            const std::size_t mid = lo + (hi - lo) / 2;
+            (model::wake_fmm_preferred(mid) ? hi : lo) = mid;
+        }
+        return static_cast<double>(hi);
+    }();
+    return crossover;
+}
+
 } // namespace
 
 std::int64_t expected_steps(const model::CaseSpec& spec) {
@@ -23,10 +124,46 @@ std::int64_t expected_steps(const model::CaseSpec& spec) {
     return static_cast<std::int64_t>(n);
 }
 
+double expected_vortices(const model::CaseSpec& spec, double steps) {
+    return vortices(far_wake(spec), std::max(steps, 0.0));
+}
+
+double expected_cost_between(const model::CaseSpec& spec, double from, double to) {
+    from = std::max(from, 0.0);
+    if (!(to > from) || !std::isfinite(to)) return std::isfinite(to) ? 0.0 : to;
+    // N is piecewise linear in the step and the step's cost quadratic in N within a regime, so
+    // Simpson's rule between the breaks (far wake pieces, the auto crossover) is exact.
+    const FarWake w = far_wake(spec);
+    std::vector<double> breaks = {from, to, w.near, w.near + w.kept};
+    if (spec.solver.kernel == model::KernelKind::automatic &&
+        spec.solver.wake == model::WakeModel::free) {
+        // Where N reaches the crossover on each linear piece (N increases with k).
+        const double n = fmm_crossover();
+        breaks.push_back(n - 1.0); // N = k + 1 up to n_D + kept
+        if (w.growth > 0.0)
+            breaks.push_back(w.near + w.kept + (n - vortices(w, w.near + w.kept)) / w.growth);
+    }
+    std::sort(breaks.begin(), breaks.end());
+    double total = 0.0;
+    double a = from;
+    for (const double b : breaks) {
+        if (!(b > a) || !std::isfinite(b)) continue;
+        const double end = std::min(b, to);
+        if (end <= a) break;
+        const double mid = 0.5 * (a + end);
+        const bool fmm = uses_fmm(spec, vortices(w, mid)); // one regime between the breaks
+        total +=
+            (end - a) / 6.0 *
+            (step_cost(spec, vortices(w, a), fmm) + 4.0 * step_cost(spec, vortices(w, mid), fmm) +
+             step_cost(spec, vortices(w, end), fmm));
+        a = end;
+        if (a >= to) break;
+    }
+    return total;
+}
+
 double expected_cost(const model::CaseSpec& spec) {
-    const auto n = static_cast<double>(expected_steps(spec));
-    if (spec.solver.wake == model::WakeModel::flat) return k_c0 + k_c2_flat * n * n;
-    return k_c0 + k_c2_free * n * n + k_c3_free * n * n * n / 3.0;
+    return k_c0 + expected_cost_between(spec, 0.0, static_cast<double>(expected_steps(spec)));
 }
 
 double step_count(const model::CaseSpec& spec) {

@@ -30,6 +30,7 @@
 
 namespace fs = std::filesystem;
 using namespace wakesweep;
+using test::set_root_attribute;
 
 namespace {
 
@@ -79,24 +80,6 @@ ino_t inode(const std::string& path) {
     struct stat st {};
     ::stat(path.c_str(), &st);
     return st.st_ino;
-}
-
-// Rewrites (or, with an empty text, deletes) a root string attribute in place.
-void set_root_attribute(const std::string& path, const char* name, const std::string& text) {
-    const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-    REQUIRE(file >= 0);
-    if (H5Aexists(file, name) > 0) REQUIRE(H5Adelete(file, name) >= 0);
-    if (!text.empty()) {
-        const hid_t type = H5Tcopy(H5T_C_S1);
-        H5Tset_size(type, text.size());
-        const hid_t space = H5Screate(H5S_SCALAR);
-        const hid_t attr = H5Acreate2(file, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
-        REQUIRE(H5Awrite(attr, type, text.data()) >= 0);
-        H5Aclose(attr);
-        H5Sclose(space);
-        H5Tclose(type);
-    }
-    REQUIRE(H5Fclose(file) >= 0);
 }
 
 // The commit the CLI names in `--version` (the CLI may be built at another commit than this

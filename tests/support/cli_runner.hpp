@@ -10,6 +10,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <hdf5.h>
+
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -17,6 +19,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -147,6 +150,26 @@ inline std::filesystem::path find_case(const std::filesystem::path& out,
         if (name.size() > suffix.size() && name.ends_with(suffix)) return e.path();
     }
     return {};
+}
+
+// Rewrites (or, with an empty text, deletes) a root string attribute of an HDF5 file in place,
+// e.g. a case file's status; throws std::runtime_error when it cannot.
+inline void set_root_attribute(const std::string& path, const char* name, const std::string& text) {
+    const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    if (file < 0) throw std::runtime_error("cannot open " + path + " to write");
+    bool ok = H5Aexists(file, name) <= 0 || H5Adelete(file, name) >= 0;
+    if (ok && !text.empty()) {
+        const hid_t type = H5Tcopy(H5T_C_S1);
+        H5Tset_size(type, text.size());
+        const hid_t space = H5Screate(H5S_SCALAR);
+        const hid_t attr = H5Acreate2(file, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
+        ok = attr >= 0 && H5Awrite(attr, type, text.data()) >= 0;
+        if (attr >= 0) H5Aclose(attr);
+        H5Sclose(space);
+        H5Tclose(type);
+    }
+    ok = H5Fclose(file) >= 0 && ok;
+    if (!ok) throw std::runtime_error(std::string("cannot set attribute ") + name + " of " + path);
 }
 
 // Equal bit for bit (a NaN equals a NaN of the same bits), e.g. two datasets read back.

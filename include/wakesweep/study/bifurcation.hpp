@@ -70,6 +70,17 @@ CycleMeasures cycle_measures(const Histories& h);
 std::vector<double> to_values(const CycleMeasures& m);
 CycleMeasures from_values(std::span<const double> v);
 
+// The simulated time one step of a branch (one parameter value) of `point` takes, for the
+// cost estimate of `wakesweep plan`: at least two segments (the first to compare with) of
+// `cycles` periods of the point's first period estimate (as next_round takes it), at most
+// settle.max_time [s].
+struct BifurcationStepTime {
+    double least = 0.0;
+    double most = 0.0;
+};
+BifurcationStepTime expected_step_time(const BifurcationSettings& settings,
+                                       const model::CaseSpec& point);
+
 enum class BifurcationStatus { pending, decayed, lco, diverged, not_settled, aperiodic, failed };
 const char* to_string(BifurcationStatus s);
 
