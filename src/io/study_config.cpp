@@ -638,56 +638,43 @@ void prepare_flutter_point(model::CaseSpec& spec, const study::FlutterSettings& 
         fail(file, block.key.Mark(), problem->message, problem->expected);
 }
 
-// The `bifurcation:` block without its values (grammar in study_config.hpp); the parameter is
-// checked against the sweep in read_bifurcation_values.
-study::BifurcationSettings read_bifurcation(const Entry& block, const std::string& file) {
-    const std::string expected =
-        "{parameter: KEY, values: VALUES, direction: up|down|up_down, settle: {cycles: N, "
-        "tolerance: REL, max_time: T}, perturbation: {alpha_deg: DEG}}";
-    if (!block.value.IsMap())
-        fail(file, block.value.IsNull() ? block.key.Mark() : block.value.Mark(),
-             fmt::format("bifurcation must be a map, got {}", describe(block.value)), expected);
-    const std::vector<Entry> items =
-        entries(block.value, file, "bifurcation",
-                {"parameter", "values", "direction", "settle", "perturbation"});
-    study::BifurcationSettings b;
-    for (const char* required : {"parameter", "values", "settle"})
-        if (find(items, required) == nullptr)
-            fail(file, block.key.Mark(), fmt::format("the bifurcation block has no {}", required),
-                 expected);
-    const Entry* parameter = find(items, "parameter");
-    b.parameter = string_value(parameter->value, file, "bifurcation.parameter");
-    if (!is_case_key(b.parameter) || !study::is_identity_key(b.parameter) ||
-        b.parameter == "solver.t_end" || b.parameter.starts_with("motion.initial."))
-        fail(file, parameter->value.Mark(),
+// bifurcation.parameter: a case key that defines the case and that the continuation may vary.
+std::string read_bifurcation_parameter(const Entry& parameter, const std::string& file) {
+    std::string key = string_value(parameter.value, file, "bifurcation.parameter");
+    if (!is_case_key(key) || !study::is_identity_key(key) || key == "solver.t_end" ||
+        key.starts_with("motion.initial."))
+        fail(file, parameter.value.Mark(),
              fmt::format("bifurcation.parameter '{}' is not a case key the continuation can "
                          "vary{}",
-                         b.parameter, detail::did_you_mean(closest_case_key(b.parameter))),
+                         key, detail::did_you_mean(closest_case_key(key))),
              "a dotted case key that defines the case, e.g. flow.u_inf (not solver.t_end or "
              "motion.initial.*, which the continuation sets)");
-    if (const Entry* d = find(items, "direction")) {
-        const std::string text = string_value(d->value, file, "bifurcation.direction");
-        if (text == "up")
-            b.direction = study::BifurcationDirection::up;
-        else if (text == "down")
-            b.direction = study::BifurcationDirection::down;
-        else if (text == "up_down")
-            b.direction = study::BifurcationDirection::up_down;
-        else
-            fail(file, d->value.Mark(),
-                 fmt::format("bifurcation.direction must be up, down or up_down, got '{}'", text),
-                 "up, down or up_down");
-    }
-    const Entry* settle = find(items, "settle");
-    if (!settle->value.IsMap())
-        fail(file, settle->value.IsNull() ? settle->key.Mark() : settle->value.Mark(),
-             fmt::format("bifurcation.settle must be a map, got {}", describe(settle->value)),
+    return key;
+}
+
+study::BifurcationDirection read_bifurcation_direction(const Entry& d, const std::string& file) {
+    const std::string text = string_value(d.value, file, "bifurcation.direction");
+    if (text == "up") return study::BifurcationDirection::up;
+    if (text == "down") return study::BifurcationDirection::down;
+    if (text != "up_down")
+        fail(file, d.value.Mark(),
+             fmt::format("bifurcation.direction must be up, down or up_down, got '{}'", text),
+             "up, down or up_down");
+    return study::BifurcationDirection::up_down;
+}
+
+// bifurcation.settle into b: cycles, tolerance, max_time (required), floor_deg.
+void read_bifurcation_settle(const Entry& settle, const std::string& file,
+                             study::BifurcationSettings& b) {
+    if (!settle.value.IsMap())
+        fail(file, settle.value.IsNull() ? settle.key.Mark() : settle.value.Mark(),
+             fmt::format("bifurcation.settle must be a map, got {}", describe(settle.value)),
              "{cycles: N, tolerance: REL, max_time: T}");
-    const std::vector<Entry> st = entries(settle->value, file, "bifurcation.settle",
+    const std::vector<Entry> st = entries(settle.value, file, "bifurcation.settle",
                                           {"cycles", "tolerance", "max_time", "floor_deg"});
     const Entry* max_time = find(st, "max_time");
     if (max_time == nullptr)
-        fail(file, settle->key.Mark(), "bifurcation.settle has no max_time",
+        fail(file, settle.key.Mark(), "bifurcation.settle has no max_time",
              "the simulated time one parameter value may take at most [s], e.g. max_time: 40.0");
     for (const Entry& e : st) {
         const std::string what = "bifurcation.settle." + e.name;
@@ -711,26 +698,52 @@ study::BifurcationSettings read_bifurcation(const Entry& block, const std::strin
         if (e.name == "max_time") b.max_time = v;
         if (e.name == "floor_deg") b.floor_deg = v;
     }
-    if (const Entry* pert = find(items, "perturbation")) {
-        if (!pert->value.IsMap())
-            fail(file, pert->value.IsNull() ? pert->key.Mark() : pert->value.Mark(),
-                 fmt::format("bifurcation.perturbation must be a map, got {}",
-                             describe(pert->value)),
-                 "{alpha_deg: DEG, Hz: M, ...}: added to motion.initial of a branch's first case");
-        for (const Entry& e :
-             entries(pert->value, file, "bifurcation.perturbation",
-                     {"alpha_deg", "Hz", "Hx", "alpha_dot_deg", "Hz_dot", "Hx_dot"})) {
-            const double v = real_value(e.value, file, "bifurcation.perturbation." + e.name);
-            model::InitialSpec& i = b.perturbation;
-            double* field = e.name == "alpha_deg"       ? &i.alpha_deg
-                            : e.name == "Hz"            ? &i.Hz
-                            : e.name == "Hx"            ? &i.Hx
-                            : e.name == "alpha_dot_deg" ? &i.alpha_dot_deg
-                            : e.name == "Hz_dot"        ? &i.Hz_dot
-                                                        : &i.Hx_dot;
-            *field = v;
-        }
+}
+
+// bifurcation.perturbation: what is added to motion.initial of a branch's first case.
+model::InitialSpec read_bifurcation_perturbation(const Entry& pert, const std::string& file) {
+    if (!pert.value.IsMap())
+        fail(file, pert.value.IsNull() ? pert.key.Mark() : pert.value.Mark(),
+             fmt::format("bifurcation.perturbation must be a map, got {}", describe(pert.value)),
+             "{alpha_deg: DEG, Hz: M, ...}: added to motion.initial of a branch's first case");
+    model::InitialSpec i{};
+    for (const Entry& e : entries(pert.value, file, "bifurcation.perturbation",
+                                  {"alpha_deg", "Hz", "Hx", "alpha_dot_deg", "Hz_dot", "Hx_dot"})) {
+        const double v = real_value(e.value, file, "bifurcation.perturbation." + e.name);
+        double* field = e.name == "alpha_deg"       ? &i.alpha_deg
+                        : e.name == "Hz"            ? &i.Hz
+                        : e.name == "Hx"            ? &i.Hx
+                        : e.name == "alpha_dot_deg" ? &i.alpha_dot_deg
+                        : e.name == "Hz_dot"        ? &i.Hz_dot
+                                                    : &i.Hx_dot;
+        *field = v;
     }
+    return i;
+}
+
+// The `bifurcation:` block without its values (grammar in study_config.hpp); the parameter is
+// checked against the sweep in read_bifurcation_values.
+study::BifurcationSettings read_bifurcation(const Entry& block, const std::string& file) {
+    const std::string expected =
+        "{parameter: KEY, values: VALUES, direction: up|down|up_down, settle: {cycles: N, "
+        "tolerance: REL, max_time: T}, perturbation: {alpha_deg: DEG}}";
+    if (!block.value.IsMap())
+        fail(file, block.value.IsNull() ? block.key.Mark() : block.value.Mark(),
+             fmt::format("bifurcation must be a map, got {}", describe(block.value)), expected);
+    const std::vector<Entry> items =
+        entries(block.value, file, "bifurcation",
+                {"parameter", "values", "direction", "settle", "perturbation"});
+    study::BifurcationSettings b;
+    for (const char* required : {"parameter", "values", "settle"})
+        if (find(items, required) == nullptr)
+            fail(file, block.key.Mark(), fmt::format("the bifurcation block has no {}", required),
+                 expected);
+    b.parameter = read_bifurcation_parameter(*find(items, "parameter"), file);
+    if (const Entry* d = find(items, "direction"))
+        b.direction = read_bifurcation_direction(*d, file);
+    read_bifurcation_settle(*find(items, "settle"), file, b);
+    if (const Entry* pert = find(items, "perturbation"))
+        b.perturbation = read_bifurcation_perturbation(*pert, file);
     return b;
 }
 
