@@ -8,8 +8,9 @@
 //   - the study's own finished cases: factor = sum of their measured wall_time / sum of their
 //     expected costs.
 // All expected costs are then multiplied by the factor. One factor for all cases: a probe of
-// a few hundred steps weighs the per-vortex (n^2) and pair (n^3) terms roughly alike, so cases
-// much longer than it are estimated less well than the machine's speed itself.
+// a few hundred steps weighs the per-vortex and pair terms of a step (cost.hpp) differently
+// from a case of thousands of steps, so cases much longer than it are estimated less well than
+// the machine's speed itself.
 //
 // Flutter studies: each boundary point runs `scan` evaluations, then typically two more rounds
 // of two (flutter_search.hpp), at most max_evaluations: expected_flutter_evaluations().
