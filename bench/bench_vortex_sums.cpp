@@ -2,6 +2,8 @@
 //   vortex_sum/<kind>/<N>/<threads>        N sources uniform in a square, targets = sources
 //   vortex_sum_wake/<kind>/<N>/<threads>   N sources on a rolled-up spiral and a wavy sheet
 //   vortex_sum_plain/<N>/1                 the plain omp-simd loop of the same ISA (baseline)
+//   vortex_sum_tol/<set>/<e>/1             FMM at N = 1e5, tolerance 10^-e (e = 4 ... 14), set =
+//                                          uniform, wake or clustered (nested Gaussian clusters)
 // Every row runs the build of kernel_isa(): WAKESWEEP_ISA=default|x86-64-v3|x86-64-v4 forces
 // one (vortex_sums.hpp), and the context line vortex_sum_isa names it.
 // kind = direct or fmm (tolerance 1e-10), N = 1e3 ... 1e6, threads = 1, 2.
@@ -21,6 +23,8 @@
 //   max_pointwise_error  max over the sample of |out - reference| / |reference|
 //   rel_l2_error       ||out - reference||_2 / ||reference||_2 over the sample
 //   terms, m2l_per_target, near_pairs_per_target   (FMM only)
+//   sources_per_near_call  mean source count of the direct-kernel calls of the near field
+//   build_fraction     time of the two tree builds (of the last call) / best time
 #include "wakesweep/model/fmm.hpp"
 #include "wakesweep/model/vortex_sums.hpp"
 
@@ -79,11 +83,31 @@ Cloud wake_cloud(std::size_t n) {
     return c;
 }
 
-const Cloud& cloud(bool wake, std::size_t n) {
-    static std::map<std::pair<bool, std::size_t>, Cloud> cache;
-    auto it = cache.find({wake, n});
+// Nested Gaussian clusters of widths 1 ... 1e-6 at different centres (as in test_fmm.cpp).
+Cloud clustered_cloud(std::size_t n) {
+    std::mt19937_64 rng(777);
+    std::normal_distribution<double> nd(0.0, 1.0);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    Cloud c;
+    for (std::size_t i = 0; i < n; ++i) {
+        const int k = static_cast<int>(i % 7);
+        const double w = std::pow(10.0, -static_cast<double>(k));
+        const double cx = (k % 2 == 0 ? 1.0 : -1.0) * 0.3 * k, cy = 0.1 * k;
+        c.re.push_back(cx + w * nd(rng)), c.im.push_back(cy + w * nd(rng)), c.g.push_back(u(rng));
+    }
+    return c;
+}
+
+// set: 0 uniform, 1 wake-like, 2 clustered
+const Cloud& cloud(int set, std::size_t n) {
+    static std::map<std::pair<int, std::size_t>, Cloud> cache;
+    auto it = cache.find({set, n});
     if (it == cache.end())
-        it = cache.emplace(std::pair{wake, n}, wake ? wake_cloud(n) : uniform_cloud(n)).first;
+        it = cache
+                 .emplace(std::pair{set, n}, set == 2   ? clustered_cloud(n)
+                                             : set == 1 ? wake_cloud(n)
+                                                        : uniform_cloud(n))
+                 .first;
     return it->second;
 }
 
@@ -93,8 +117,8 @@ struct Reference {
     std::vector<double> re, im, terms;
 };
 
-const Reference& reference(bool wake, std::size_t n, std::size_t stride, std::size_t n_targets) {
-    static std::map<std::tuple<bool, std::size_t, std::size_t>, Reference> cache;
+const Reference& reference(int wake, std::size_t n, std::size_t stride, std::size_t n_targets) {
+    static std::map<std::tuple<int, std::size_t, std::size_t>, Reference> cache;
     auto it = cache.find({wake, n, stride});
     if (it != cache.end()) return it->second;
     const Cloud& c = cloud(wake, n);
@@ -150,7 +174,8 @@ double largest_delta(const std::vector<double>& a, const std::vector<double>& b)
     return m;
 }
 
-void bench_sum(benchmark::State& state, bool wake, bool fmm, std::size_t n, int threads) {
+void bench_sum(benchmark::State& state, int wake, bool fmm, std::size_t n, int threads,
+               double tolerance = 1e-10) {
     const Cloud& c = cloud(wake, n);
     // The direct sum at large N: 1e9 pairs per call on a strided subset of targets.
     const std::size_t nt = fmm ? n : std::min<std::size_t>(n, 1'000'000'000ull / n);
@@ -161,7 +186,7 @@ void bench_sum(benchmark::State& state, bool wake, bool fmm, std::size_t n, int 
     FmmWorkspace ws;
     FmmStats stats;
     FmmOptions fo;
-    fo.tolerance = 1e-10;
+    fo.tolerance = tolerance;
     fo.threads = threads;
     KernelOptions ko;
     ko.threads = threads;
@@ -196,6 +221,10 @@ void bench_sum(benchmark::State& state, bool wake, bool fmm, std::size_t n, int 
             static_cast<double>(stats.m2l) / static_cast<double>(stats.target_nodes);
         state.counters["near_pairs_per_target"] =
             static_cast<double>(stats.near_pairs) / static_cast<double>(nt);
+        state.counters["sources_per_near_call"] =
+            static_cast<double>(stats.near_sources) /
+            static_cast<double>(std::max<std::size_t>(stats.near_ranges, 1));
+        state.counters["build_fraction"] = stats.build_time / best;
     }
 }
 
@@ -287,6 +316,18 @@ const int k_registered = [] {
             ->UseManualTime()
             ->Unit(benchmark::kMillisecond)
             ->Iterations(n > 3000 ? 10 : 30);
+    const char* sets[] = {"uniform", "wake", "clustered"};
+    for (int set = 0; set < 3; ++set)
+        for (int e = 4; e <= 14; e += 2)
+            benchmark::RegisterBenchmark(
+                ("vortex_sum_tol/" + std::string(sets[set]) + "/" + std::to_string(e) + "/1")
+                    .c_str(),
+                [=](benchmark::State& s) {
+                    bench_sum(s, set, true, 100000, 1, std::pow(10.0, -static_cast<double>(e)));
+                })
+                ->UseManualTime()
+                ->Unit(benchmark::kMillisecond)
+                ->Iterations(iterations(true, 100000, 1));
     return 0;
 }();
 

@@ -20,6 +20,14 @@ function(wakesweep_suite name folder)
 endfunction()
 
 wakesweep_suite(unit_tests unit)
+# The FMM tests (accuracy, bit identity for 1 and 2 threads, the core) again with each lower
+# instruction set forced (WAKESWEEP_ISA, vortex_sums.hpp): every build of the kernels is tested
+# on an AVX-512 machine too; on a machine without one the best build below it runs.
+foreach(isa x86-64-v3 default)
+  add_test(NAME unit/fmm_isa_${isa} COMMAND unit_tests "[fmm],[core]")
+  set_tests_properties(unit/fmm_isa_${isa} PROPERTIES ENVIRONMENT WAKESWEEP_ISA=${isa}
+                       LABELS unit)
+endforeach()
 wakesweep_suite(validation_tests validation)
 wakesweep_suite(engine_tests engine)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/CMakeLists.txt)

@@ -4,9 +4,11 @@
 // core equals it to 1e-13 relative to sum_k |Gamma_k| / (2 pi |d|) over the pairs inside the
 // cut, and the core no longer changes which kernel runs (the FMM path gives the same).
 #include "wakesweep/model/aerodynamics.hpp"
+#include "wakesweep/model/wake_sums.hpp"
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <random>
@@ -54,4 +56,64 @@ TEST_CASE("vortex core correction equals the all-pairs sum", "[core]") {
             REQUIRE(std::abs(du - std::conj(corr)) <= 1e-13 * scale + 1e-15);
         }
     }
+}
+
+// Issue 11: a core is a near-field correction and must not bypass the FMM. With a loose FMM
+// tolerance (1e-4) the FMM's velocities differ from the direct sum's by its truncation error,
+// so a core case that fell back to the direct sum would give the direct sum's bits: the test
+// requires the fmm case with a core to differ from the direct case with a core (by more than
+// 1e-12 of the largest velocity, far above round-off) and to equal the fmm case without a
+// core plus the correction (to 1e-13, as above), and `auto` to give the bits of the kernel
+// that wake_fmm_preferred(n) names, with or without a core.
+TEST_CASE("a vortex core keeps the FMM for the long-range sum", "[core][fmm]") {
+    FlowParams flow;
+    flow.u_inf = 10.0;
+    PlateKinematics kin;
+    kin.alpha = 0.05;
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    const std::size_t n = 3000;
+    std::vector<double> x(n), z(n), g(n);
+    for (std::size_t j = 0; j < n; ++j) {
+        const double s = 0.003 * static_cast<double>(j);
+        x[j] = 0.55 + s + 0.05 * std::cos(30 * s) * std::exp(-s);
+        z[j] = 0.05 * std::sin(30 * s) * std::exp(-s) + 0.002 * u(rng);
+        g[j] = 0.01 * u(rng);
+    }
+    const double rc = 0.01;
+    // Local velocities of the wake with the given kernel, core and FMM tolerance.
+    auto run = [&](KernelKind kind, double core, double tolerance) {
+        WakeEvaluator ev(n);
+        WakeEvaluator::Input in{};
+        in.x = x.data(), in.z = z.data(), in.gamma = g.data();
+        in.n = n, in.n_moving = n;
+        in.kernel.kind = kind;
+        in.kernel.threads = 1;
+        in.kernel.fmm_tolerance = tolerance;
+        in.vortex_core = core;
+        ev.evaluate(flow, kin, in);
+        std::vector<std::complex<double>> v(n);
+        for (std::size_t j = 0; j < n; ++j) v[j] = ev.local_velocity(j);
+        return v;
+    };
+    const auto fmm_core = run(KernelKind::fmm, rc, 1e-4);
+    const auto fmm_point = run(KernelKind::fmm, 0.0, 1e-4);
+    const auto direct_core = run(KernelKind::direct, rc, 1e-4);
+    const auto direct_point = run(KernelKind::direct, 0.0, 1e-4);
+    double diff = 0, vmax = 0, corr_err = 0;
+    for (std::size_t j = 0; j < n; ++j) {
+        diff = std::max(diff, std::abs(fmm_core[j] - direct_core[j]));
+        vmax = std::max(vmax, std::abs(direct_core[j]));
+        // the same correction on both kernels
+        corr_err = std::max(
+            corr_err, std::abs((fmm_core[j] - fmm_point[j]) - (direct_core[j] - direct_point[j])));
+    }
+    INFO("fmm - direct with a core: " << diff << ", largest velocity " << vmax);
+    CHECK(diff > 1e-12 * vmax);
+    CHECK(corr_err <= 1e-13 * vmax);
+
+    // auto with the default tolerance: the kernel wake_fmm_preferred names, core or not.
+    const KernelKind named = wake_fmm_preferred(n) ? KernelKind::fmm : KernelKind::direct;
+    CHECK(run(KernelKind::automatic, rc, 1e-10) == run(named, rc, 1e-10));
+    CHECK(run(KernelKind::automatic, 0.0, 1e-10) == run(named, 0.0, 1e-10));
 }

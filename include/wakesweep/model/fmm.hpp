@@ -56,6 +56,8 @@ struct FmmStats {
     std::size_t m2l = 0;          // multipole-to-local translations [-]
     std::size_t m2l_terms = 0;    // sum of p^2 over them [-]
     std::size_t near_pairs = 0;   // source-target pairs summed directly [-]
+    std::size_t near_ranges = 0;  // direct-kernel calls (a target leaf, a source range) [-]
+    std::size_t near_sources = 0; // sum of the source counts of those calls [-]
     double build_time = 0;        // wall time of the two tree builds [s]
     double lists_time = 0;        // wall time of the dual-tree traversal [s]
     double upward_time = 0;       // wall time of P2M and M2M [s]
