@@ -1,7 +1,7 @@
 #pragma once
 // Private to src/model: the per-ISA compilation of the hot loops (vortex_sums.cpp,
-// wake_sums.cpp). A kernel body is written once as an always-inline function and compiled
-// three times, into functions with the target attributes below; kernel_isa()
+// wake_sums.cpp, fmm.cpp). A kernel body is written once as an always-inline function and
+// compiled three times, into functions with the target attributes below; kernel_isa()
 // (vortex_sums.hpp) picks the one every call uses. GCC on x86-64 only; elsewhere (or with
 // WAKESWEEP_NO_CLONES) all three are the portable build.
 

@@ -29,6 +29,9 @@
 //
 // Deterministic: the trees, lists and every per-node sum are built in a fixed order; each node
 // and each target is computed by one thread, so results are bit-identical for any thread count.
+// The far-field loops (tree build, P2M, M2M, M2L, L2L, L2P) and the near field are compiled for
+// baseline x86-64, x86-64-v3 and x86-64-v4 and run the build of kernel_isa() (WAKESWEEP_ISA
+// forces one); the builds differ from each other at round-off level (FMA contraction).
 
 #include "wakesweep/model/vortex_sums.hpp"
 
