@@ -281,7 +281,7 @@ TEST_CASE("FMM on degenerate point sets", "[fmm]") {
     }
 }
 
-TEST_CASE("vortex_sum dispatches by kind; auto follows fmm_preferred", "[fmm][kernel]") {
+TEST_CASE("vortex_sum dispatches by kind, auto follows fmm_preferred", "[fmm][kernel]") {
     const Points p = wake(6000, 12); // above the crossover (fmm_preferred)
     const std::size_t n = p.size();
     std::vector<double> dr(n), di(n), fr(n), fi(n), ar(n), ai(n), rr(n), ri(n);
