@@ -29,6 +29,9 @@
 //
 // Deterministic: the trees, lists and every per-node sum are built in a fixed order; each node
 // and each target is computed by one thread, so results are bit-identical for any thread count.
+// The far-field loops (tree build, P2M, M2M, M2L, L2L, L2P) and the near field are compiled for
+// baseline x86-64, x86-64-v3 and x86-64-v4 and run the build of kernel_isa() (WAKESWEEP_ISA
+// forces one); the builds differ from each other at round-off level (FMA contraction).
 
 #include "wakesweep/model/vortex_sums.hpp"
 
@@ -56,6 +59,8 @@ struct FmmStats {
     std::size_t m2l = 0;          // multipole-to-local translations [-]
     std::size_t m2l_terms = 0;    // sum of p^2 over them [-]
     std::size_t near_pairs = 0;   // source-target pairs summed directly [-]
+    std::size_t near_ranges = 0;  // direct-kernel calls (a target leaf, a source range) [-]
+    std::size_t near_sources = 0; // sum of the source counts of those calls [-]
     double build_time = 0;        // wall time of the two tree builds [s]
     double lists_time = 0;        // wall time of the dual-tree traversal [s]
     double upward_time = 0;       // wall time of P2M and M2M [s]
