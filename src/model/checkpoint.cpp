@@ -104,6 +104,8 @@ std::int64_t Simulation::resume(SectionState& s, StepLoads& before) {
         for (auto* v : {&m_x, &m_z, &m_g, &m_x0, &m_z0, &m_xs, &m_zs, &m_ax, &m_az})
             v->assign(cap, 0.0);
         m_eval.reserve(cap);
+        if (!m_input.flat_wake)
+            m_eval.reserve_wake_sums(wake_sums_capacity(m_input.kernel.kind, cap));
     }
     std::copy(c.x.begin(), c.x.end(), m_x.begin());
     std::copy(c.z.begin(), c.z.end(), m_z.begin());

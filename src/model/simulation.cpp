@@ -84,6 +84,8 @@ Simulation::Simulation(const CaseSpec& spec) : m_spec(spec) {
     for (auto* v : {&m_x, &m_z, &m_g, &m_x0, &m_z0, &m_xs, &m_zs, &m_ax, &m_az})
         v->assign(cap, 0.0);
     m_eval.reserve(cap);
+    if (spec.solver.wake != WakeModel::flat) // the fused direct sums (wake_sums.hpp)
+        m_eval.reserve_wake_sums(wake_sums_capacity(spec.solver.kernel, cap));
     m_input.flat_wake = spec.solver.wake == WakeModel::flat;
     m_input.local_velocities = !m_input.flat_wake;
     m_input.vortex_core = spec.solver.vortex_core;

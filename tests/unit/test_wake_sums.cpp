@@ -1,8 +1,8 @@
-// wake_sums (both sums of a wake evaluation, one division per pair of vortices) against the
-// reference loops it replaces (two cauchy_sum_reference calls, wake_sums_reference): equal to
-// 1e-12 relative to the sum of |terms| of each target (the tolerance of the direct-sum kernel
-// test, test_vortex_sums.cpp), pairs with coincident vortices skipped as there, and
-// bit-identical for any number of threads.
+// wake_sums (both sums of a wake evaluation: vortex pairs, image sums by expansions about the
+// circle centre with directly summed pairs near the circle) against the reference loops it replaces
+// (two cauchy_sum_reference calls, wake_sums_reference): equal to 1e-12 relative to the sum of
+// |terms| of each target (the tolerance of the direct-sum kernel test, test_vortex_sums.cpp), pairs
+// with coincident vortices skipped as there, and bit-identical for any number of threads.
 #include "wakesweep/model/wake_sums.hpp"
 
 #include <catch2/catch.hpp>
@@ -70,7 +70,8 @@ void check_against_reference(const Wake& w, int threads) {
 
 TEST_CASE("wake_sums equals the two reference sums to 1e-12", "[kernel][wake_sums]") {
     // Sizes about the block size (256) and the group of four, one and several blocks.
-    for (std::size_t n : {1u, 2u, 5u, 255u, 256u, 257u, 1000u, 3001u})
+    // 63, 64, 65: about the size from which the image sums use the expansions.
+    for (std::size_t n : {1u, 2u, 5u, 63u, 64u, 65u, 255u, 256u, 257u, 1000u, 3001u})
         check_against_reference(make_wake(n, 5u + static_cast<unsigned>(n)), 2);
 }
 
@@ -110,4 +111,86 @@ TEST_CASE("wake_sums is bit-identical for 1, 2 and 3 threads", "[kernel][wake_su
             for (int k = 0; k < 4; ++k) REQUIRE(a[k] == b[k]);
         }
     }
+}
+
+namespace {
+// n vortices at radii R (1 + delta) with delta log-uniform in [d0, d1], random angles.
+Wake ring(std::size_t n, double d0, double d1, unsigned seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(0.0, 1.0), g(-1.0, 1.0);
+    Wake w;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double r = k_R * (1 + d0 * std::pow(d1 / d0, u(rng))),
+                     th = 6.283185307179586 * u(rng);
+        w.re.push_back(r * std::cos(th)), w.im.push_back(r * std::sin(th)), w.g.push_back(g(rng));
+    }
+    return w;
+}
+void append(Wake& a, const Wake& b) {
+    a.re.insert(a.re.end(), b.re.begin(), b.re.end());
+    a.im.insert(a.im.end(), b.im.begin(), b.im.end());
+    a.g.insert(a.g.end(), b.g.begin(), b.g.end());
+}
+} // namespace
+
+TEST_CASE("wake_sums with vortices close to the circle (all pairs summed directly)",
+          "[kernel][wake_sums]") {
+    // 1.001 R ... 1.4 R: every pair has tau = R^2 / (|z_i| |z_j|) > 0.5, no expansion.
+    check_against_reference(ring(700, 1e-3, 0.4, 21u), 2);
+}
+
+TEST_CASE("wake_sums with vortices very far from the circle", "[kernel][wake_sums]") {
+    // 10 R ... 1e7 R (the last shell holds those beyond 2^31.5 R), with a few near ones.
+    Wake w = ring(600, 9.0, 1e7, 22u);
+    append(w, ring(40, 1e-3, 0.5, 23u));
+    check_against_reference(w, 2);
+}
+
+TEST_CASE("wake_sums with every vortex in one shell", "[kernel][wake_sums]") {
+    // 2.01 R ... 2.1 R: rho^2 in (0.227, 0.248), one shell; tau <= 0.248.
+    check_against_reference(ring(500, 1.01, 1.1, 24u), 1);
+}
+
+TEST_CASE("wake_sums with a rolled-up wake at the trailing edge", "[kernel][wake_sums]") {
+    // A starting vortex rolling up just behind the trailing edge (zeta = R): a spiral of 1200
+    // vortices within 0.3 R of 1.15 R, the nearest 0.002 R from the circle, and its sheet.
+    Wake w;
+    std::mt19937_64 rng(25u);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (std::size_t i = 0; i < 1200; ++i) {
+        const double s = static_cast<double>(i) / 1200.0;
+        const double th = 30.0 * std::sqrt(s), r = 0.13 * k_R * (1 - s) + 1e-3 * k_R;
+        w.re.push_back(1.15 * k_R + r * std::cos(th)), w.im.push_back(r * std::sin(th));
+        w.g.push_back(-0.01 + 1e-3 * u(rng));
+    }
+    for (std::size_t i = 0; i < 800; ++i) { // the sheet from the trailing edge to the spiral
+        const double s = static_cast<double>(i) / 800.0;
+        w.re.push_back(k_R * (1.002 + 0.3 * s)), w.im.push_back(0.02 * k_R * std::sin(9 * s));
+        w.g.push_back(2e-3 * u(rng));
+    }
+    check_against_reference(w, 2);
+}
+
+TEST_CASE("wake_sums after reserve does not reallocate and gives the same", "[kernel][wake_sums]") {
+    const Wake w = make_wake(2000, 31u);
+    WakeSumsWorkspace ws;
+    ws.reserve(2000);
+    const double* p[3] = {ws.src.data(), ws.col.data(), ws.sx.data()};
+    std::vector<double> a[4], b[4];
+    for (int k = 0; k < 4; ++k) a[k].assign(2000, 0.0), b[k].assign(2000, 0.0);
+    for (std::size_t n : {1u, 100u, 257u, 1999u, 2000u}) {
+        const PointsView v{w.re.data(), w.im.data(), n};
+        wake_sums(v, w.g.data(), k_R, a[0].data(), a[1].data(), a[2].data(), a[3].data(), 1, &ws);
+        wake_sums(v, w.g.data(), k_R, b[0].data(), b[1].data(), b[2].data(), b[3].data(), 1);
+        for (int k = 0; k < 4; ++k) REQUIRE(a[k] == b[k]);
+    }
+    REQUIRE(p[0] == ws.src.data());
+    REQUIRE(p[1] == ws.col.data());
+    REQUIRE(p[2] == ws.sx.data());
+    REQUIRE(ws.capacity == 2000);
+    REQUIRE(wake_sums_capacity(KernelKind::direct, 5000) == 5000);
+    REQUIRE(wake_sums_capacity(KernelKind::fmm, 5000) == 0);
+    const std::size_t na = wake_sums_capacity(KernelKind::automatic, 5000);
+    REQUIRE(!wake_fmm_preferred(na));
+    REQUIRE(wake_fmm_preferred(na + 1));
 }

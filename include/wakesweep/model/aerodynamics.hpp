@@ -144,6 +144,8 @@ class WakeEvaluator {
   public:
     explicit WakeEvaluator(std::size_t capacity = 0);
     void reserve(std::size_t capacity);
+    // Sizes the wake_sums buffers for every count up to n (wake_sums_capacity).
+    void reserve_wake_sums(std::size_t n) { m_wake_ws.reserve(n); }
 
     // Inputs: n vortices (x, z, gamma); the first n_moving get velocities (the rest are
     // held at given circle-plane positions, e.g. a nascent vortex: pass their zeta in

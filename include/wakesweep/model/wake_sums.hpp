@@ -1,25 +1,47 @@
 #pragma once
-// Both O(N^2) sums of one wake evaluation in one pass, with one division per pair of vortices
-// (the two Cauchy sums of vortex_sums.hpp take three per ordered pair: 3 N^2 in all).
+// Both O(N^2) sums of one wake evaluation: one division and seven multiplications per
+// unordered pair of vortices, the image sums by expansions about the circle centre.
 //
-// For vortices z_j outside the circle |z| = R with strengths G_j, images z_j' = R^2/conj(z_j):
-//   K_i = sum_{j != i} G_j / (z_i - z_j) - sum_j G_j / (z_i - z_j')   (velocity, Eq. 19)
-//   T_i = sum_j G_j / (z_i' - z_j)                                    (image sums of Eq. 23)
-// With d = z_i - z_j and H_ij = R^2 - conj(z_i) z_j (so H_ji = conj(H_ij)):
-//   1 / (z_i - z_j')  = -conj(z_j) H_ij / |H_ij|^2,   1 / (z_i' - z_j) = conj(z_i) conj(H_ij) /
-//   |H_ij|^2,
-// so the pair {i, j} needs only 1/|d|^2 and 1/|H|^2, both from q = 1 / (|d|^2 |H|^2):
-//   K_i += G_j conj(d) a + G_j conj(z_j) H b,   K_j += -G_i conj(d) a + G_i conj(z_i) conj(H) b,
-//   T_i += conj(z_i) G_j conj(H) b,             T_j += conj(z_j) G_i H b,
-//   a = |H|^2 q = 1/|d|^2,  b = |d|^2 q = 1/|H|^2.
-// Pairs with d = 0 (i = j, or coincident vortices) lose their vortex term, pairs with H = 0
-// their image term, as in cauchy_sum_reference (tests/unit/test_wake_sums.cpp).
+// clang-format off
+// For vortices z_j outside the circle |z| = R with strengths G_j, images w_j = R^2/conj(z_j):
+//   K_i = sum_{j != i} G_j / (z_i - z_j) - sum_j G_j / (z_i - w_j)   (velocity, Eq. 19)
+//   T_i = sum_j G_j / (w_i - z_j)                                    (image sums of Eq. 23)
+//
+// (K) The image part of K is a function of T_i alone. With H_ij = R^2 - conj(z_i) z_j,
+//     z_i - w_j = -conj(H_ij)/conj(z_j) and w_i - z_j = H_ij/conj(z_i), so
+//     -sum_j G_j/(z_i - w_j) = sum_j G_j conj(z_j)/conj(H_ij) and conj(T_i) = z_i sum_j G_j/conj(H_ij);
+//     conj(z_j) = (R^2 - conj(H_ij))/z_i gives (exactly)
+//       K_i = V_i + (R^2 conj(T_i)/z_i - sum_j G_j) / z_i,   V_i = sum_{j != i} G_j/(z_i - z_j).
+//     Rounding: an error e |terms of T_i| becomes e R^2/(|z_i| |z_j|) <= e times the image terms.
+// (V) V by symmetric pairs: d = z_i - z_j, a = 1/|d|^2, V_i += G_j conj(d) a, V_j -= G_i conj(d) a.
+// (T) T_i: the sources near the circle directly, the others by the expansion about the centre.
+//     With v = R/z (|v| < 1 outside) and u_i = conj(v_i) = R/conj(z_i) (w_i = R u_i):
+//       1/(w_i - z_j) = -(1/z_j) / (1 - w_i/z_j) = -(1/R) sum_{p>=0} u_i^p v_j^(p+1),   (S1)
+//     convergent with ratio tau_ij = |u_i v_j| = R^2/(|z_i||z_j|) < 1, so over a set S of sources
+//       T_i(S) = -(1/R) sum_{p=0}^{P-1} u_i^p c_{p+1}(S),   c_p(S) = sum_{j in S} G_j v_j^p,      (S2)
+//     |c_p| <= sum |G| (scaled moments). The remainder of P terms of a source is at most
+//     |G_j| tau^P/(|z_j| (1 - tau)), and its term |G_j/(w_i - z_j)| >= |G_j|/(|z_j| (1 + tau)):
+//       |remainder| / |term| <= tau^P (1 + tau)/(1 - tau).                                      (S3)
+//     Shells: vortices are sorted (counting sort) by b = -ilogb(rho^2), rho = R/|z| (a factor
+//     sqrt 2 in rho per shell); c_p of each shell are summed over the shells outside it (suffix
+//     sums, in shell order). Target i expands the shells from the first b with
+//     tau_i = rho_i max_{shells >= b} rho <= 0.5, with the fewest P such that (S3) <= 1e-14 at
+//     tau_i (49 at 0.5, 9 at 0.03); the vortices of the shells before b (pairs near the circle,
+//     few in a wake) are summed directly, as the reference does. A shell's moments stop at the
+//     P of min(rho_max(all) rho_max(shells >= b), 0.5), a bound on the tau of every pair that
+//     uses them, so far shells cost few terms.
+//     Below 64 vortices every image sum is direct.
+// clang-format on
+//
+// Pairs with d = 0 (i = j, or coincident vortices) lose their vortex term, as in
+// cauchy_sum_reference (tests/unit/test_wake_sums.cpp).
 //
 // The vortices are cut into blocks; a block pair (I, J > I) is one task that adds to both
 // blocks (symmetric pairs), a diagonal block sums its ordered pairs. Every task writes its
-// column part to its own slot and the slots are added in block order afterwards, so the
-// result does not depend on the thread count or the schedule (bit-identical).
-// Compiled for each KernelIsa (vortex_sums.hpp); OpenMP over tasks.
+// column part to its own slot and the slots are added in block order afterwards; each image
+// target (in groups of 8) is summed by one thread, the moments serially in a fixed order; so
+// the result does not depend on the thread count or the schedule (bit-identical).
+// Compiled for each KernelIsa (vortex_sums.hpp); OpenMP over tasks and target groups.
 
 #include "wakesweep/model/vortex_sums.hpp"
 
@@ -28,12 +50,25 @@
 
 namespace wakesweep::model {
 
-// Buffers of wake_sums, reused from call to call (sized at the first call of a size).
+// Buffers of wake_sums, reused from call to call. reserve(n) sizes them for every vortex
+// count up to n (a Simulation calls it for its final count, so its time loop never
+// allocates); without it they grow by half as the wake grows.
 class WakeSumsWorkspace {
   public:
-    std::vector<double> src; // per vortex: x, y, G, G x, -G y in blocks
-    std::vector<double> col; // column parts of the off-diagonal tasks
-    std::vector<double> row; // row parts of every block
+    void reserve(std::size_t n);
+
+    std::size_t capacity = 0; // largest vortex count every buffer fits
+    std::vector<double> src;  // per vortex: x, y, G in blocks
+    std::vector<double> col;  // column parts of the off-diagonal tasks
+    std::vector<double> row;  // row parts of every block
+    // Shells (T): the vortices sorted by shell, their images w, u = R/conj z, v = R/z,
+    // power scratch, T per sorted target; rho per vortex and its shell.
+    std::vector<double> sx, sy, sg, swx, swy, sur, sui, svr, svi, pr, pi, t_re, t_im, rho;
+    std::vector<std::size_t> perm, start; // sorted position -> vortex; first of each shell
+    std::vector<unsigned char> shell;
+    std::vector<int> bs, terms;     // per sorted target: first expanded shell, terms
+    std::vector<double> C_re, C_im; // suffix moments, per shell
+    std::vector<double> rho_max;    // largest rho of the shells b ...
 };
 
 void wake_sums(PointsView vortices, const double* gamma, double R, double* K_re, double* K_im,
@@ -44,6 +79,10 @@ void wake_sums(PointsView vortices, const double* gamma, double R, double* K_re,
 // (docs/performance.md: n ~ 1000-1200 on AVX-512, below 1000 on AVX2), wake_sums below it.
 // Sizes only, so a case is reproducible.
 bool wake_fmm_preferred(std::size_t n);
+
+// The largest vortex count a free-wake case with this kernel and at most n_max vortices
+// passes to wake_sums (0: none), for WakeSumsWorkspace::reserve.
+std::size_t wake_sums_capacity(KernelKind kind, std::size_t n_max);
 
 // The same sums with the reference loop (two cauchy_sum_reference calls), for the tests.
 void wake_sums_reference(PointsView vortices, const double* gamma, double R, double* K_re,
