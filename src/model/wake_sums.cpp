@@ -52,7 +52,7 @@ constexpr double k_tiny = 1e-300;
 
 #define WS_PAIR(t)                                                                                 \
     const double dr##t = x##t - xk, di##t = y##t - yk;                                             \
-    const double a##t = 1.0 / (dr##t * dr##t + di##t * di##t + k_tiny);
+    const double a##t = 1.0 / (dr##t * dr##t + (di##t * di##t + k_tiny));
 
 // What source k adds to target t.
 #define WS_ROW(t)                                                                                  \
@@ -138,6 +138,35 @@ WAKESWEEP_INLINE void block_pairs(const double* __restrict ts, std::size_t nt,
     for (; i < nt; ++i) WS_GROUP(WS_LIST1, WS_RED1, cols)
 }
 
+// The pairs within one block (row zeroed), each unordered pair once: targets i ... i+3 against
+// the vortices after them (both ways: their column parts go to the same row buffer, at other
+// vortices), then the ordered pairs within the group of four; the last nt % 4 ordered.
+WAKESWEEP_INLINE void diag_pairs(const double* __restrict ts, std::size_t nt, std::size_t k_block,
+                                 double* __restrict row) {
+    std::size_t i = 0;
+    for (; i + 4 <= nt; i += 4) {
+        {
+            const double* __restrict ss = ts + i + 4;
+            const std::size_t ns = nt - i - 4;
+            double* __restrict c_vr = row + a_vr * k_block + i + 4;
+            double* __restrict c_vi = row + a_vi * k_block + i + 4;
+            WS_GROUP(WS_LIST4, WS_RED4, true)
+        }
+        {
+            const double* __restrict ss = ts + i;
+            constexpr std::size_t ns = 4;
+            double *c_vr = nullptr, *c_vi = nullptr; // unused (no column parts)
+            (void)c_vr, (void)c_vi;
+            WS_GROUP(WS_LIST4, WS_RED4, false)
+        }
+    }
+    const double* __restrict ss = ts + i;
+    const std::size_t ns = nt - i;
+    double *c_vr = nullptr, *c_vi = nullptr;
+    (void)c_vr, (void)c_vi;
+    for (; i < nt; ++i) WS_GROUP(WS_LIST1, WS_RED1, false)
+}
+
 // Slot of the column part of block pair (I, J > I): row-major over I < J.
 inline std::size_t pair_slot(std::size_t I, std::size_t J, std::size_t nb) {
     return I * nb - I * (I + 1) / 2 + (J - I - 1);
@@ -152,7 +181,7 @@ WAKESWEEP_INLINE void task_body(std::size_t I, std::size_t nb, std::size_t n, st
     const double* ts = src + I * s_count * B;
     double* rI = row + I * a_count * B;
     std::fill_n(rI, a_count * B, 0.0);
-    block_pairs<G, false>(ts, nI, ts, nI, B, rI, nullptr);
+    diag_pairs(ts, nI, B, rI);
     for (std::size_t J = I + 1; J < nb; ++J) {
         const std::size_t nJ = std::min(B, n - J * B);
         double* c = col + pair_slot(I, J, nb) * a_count * B;
