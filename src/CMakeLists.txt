@@ -24,6 +24,11 @@ foreach(layer model study io cli)
 endforeach()
 
 add_library(wakesweep_model ${WAKESWEEP_MODEL_SOURCES})
+# The per-vortex complex arithmetic of a wake evaluation (conformal map, velocities, about ten
+# complex divisions per vortex) inline, with range reduction but without the C99 NaN/infinity
+# recovery of libgcc's __divdc3 (a call each; 0.3 ms of a 1.8-ms evaluation at N = 3000).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/model/aerodynamics.cpp
+                            PROPERTIES COMPILE_OPTIONS -fcx-fortran-rules)
 target_include_directories(wakesweep_model PUBLIC $<BUILD_INTERFACE:${WAKESWEEP_LAYER_ROOT}/model>)
 target_compile_features(wakesweep_model PUBLIC cxx_std_20)
 target_link_libraries(wakesweep_model PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
