@@ -249,7 +249,7 @@ const int k_registered = [] {
                 ->Iterations(1);
         }
     for (const KernelKind kind : {KernelKind::direct, KernelKind::fmm})
-        for (const std::size_t n : {1000, 3000, 10000})
+        for (const std::size_t n : {1000, 1500, 2000, 3000, 5000, 10000})
             for (const int threads : {1, 2}) {
                 const std::string name = std::string("wake_eval/") + kind_name(kind) + "/" +
                                          std::to_string(n) + "/" + std::to_string(threads);
