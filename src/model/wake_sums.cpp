@@ -23,7 +23,10 @@ void wake_sums_reference(PointsView v, const double* gamma, double R, double* K_
 }
 
 bool wake_fmm_preferred(std::size_t n) {
-    constexpr std::size_t k_crossover = 1200;
+    // Equal cost (wake_eval, one core, docs/performance.md) at about 2300 with AVX2, 4000 with
+    // AVX-512 and 1250 with the baseline build; the rule is one for all (sizes only), set for
+    // AVX2, the common instruction set of cluster nodes.
+    constexpr std::size_t k_crossover = 2300;
     return n >= k_crossover;
 }
 

@@ -75,9 +75,9 @@ void wake_sums(PointsView vortices, const double* gamma, double R, double* K_re,
                double* T_re, double* T_im, int threads = 0, WakeSumsWorkspace* ws = nullptr);
 
 // The `auto` rule of a wake evaluation of n vortices (a free wake): the FMM (two
-// fmm_cauchy_sum calls) from the crossover measured on the development machine
-// (docs/performance.md: n ~ 1000-1200 on AVX-512, below 1000 on AVX2), wake_sums below it.
-// Sizes only, so a case is reproducible.
+// fmm_cauchy_sum calls) from the crossover measured on the development machine with AVX2
+// forced (docs/performance.md: n ~ 2300; ~4000 with AVX-512, ~1250 with the baseline build),
+// wake_sums below it. Sizes only, so a case is reproducible.
 bool wake_fmm_preferred(std::size_t n);
 
 // The largest vortex count a free-wake case with this kernel and at most n_max vortices
