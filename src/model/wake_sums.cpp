@@ -40,7 +40,7 @@ std::size_t wake_sums_capacity(KernelKind kind, std::size_t n_max) {
 
 namespace {
 
-// ---- The vortex-vortex part V (Eq. V of the header): symmetric pairs in blocks. ----
+// ---- The vortex-vortex part V ((V) of the header): symmetric pairs in blocks. ----
 
 // Per-vortex arrays of a block, each k_block long: x, y, G.
 enum : std::size_t { s_x, s_y, s_g, s_count };
@@ -193,15 +193,16 @@ WAKESWEEP_INLINE void task_body(std::size_t I, std::size_t nb, std::size_t n, st
     }
 }
 
-// ---- The image sums T (Eqs. T, S1-S3 of the header): shells about the centre. ----
+// ---- The image sums T ((T), S1-S3 of the header): shells about the centre. ----
 
 // Shell of a vortex: b = -ilogb(rho^2) clamped to [0, k_shells - 1] (rho^2 in (2^-b-1, 2^-b]:
 // a factor sqrt 2 in rho per shell); the last shell holds every vortex beyond 2^31.5 R.
 constexpr int k_shells = 64;
 constexpr std::size_t k_lanes = 8; // targets per Horner group (one SIMD register on AVX-512)
 
-// Moments of the sorted vortices [b0, b1) (one shell) for p = 1 ... P (Eq. S1), into c_re/c_im:
-// c_p = sum_k G_k v_k^p, v_k = R / z_k, accumulated in source order (vectorised over sources).
+// Moments of the sorted vortices [b0, b1) (one shell) for p = 1 ... P (S2 of the header), into
+// c_re/c_im: c_p = sum_k G_k v_k^p, v_k = R / z_k, accumulated in source order (vectorised over
+// sources).
 WAKESWEEP_INLINE void shell_moments_body(const double* __restrict vr, const double* __restrict vi,
                                          const double* __restrict g, std::size_t b0, std::size_t b1,
                                          int P, double* __restrict pr, double* __restrict pi,
@@ -221,7 +222,7 @@ WAKESWEEP_INLINE void shell_moments_body(const double* __restrict vr, const doub
 }
 
 // T at the sorted targets [t0, t0 + k_lanes) (t0 + k_lanes <= n): the direct part over the
-// sources before shell bs[t] (Eq. T), then the expansion (Eq. S3) with P[t] terms of the
+// sources before shell bs[t] (T), then the expansion (S2) with P[t] terms of the
 // suffix moments C[bs[t]] (row k_shells of C is zero), Horner in u_t = conj(v_t) = R / conj(z_t).
 struct ShellView {
     const double *x, *y, *g;         // sorted vortices
@@ -241,7 +242,7 @@ WAKESWEEP_INLINE void image_group_body(const ShellView& s, std::size_t t0, doubl
     double sr[k_lanes], si[k_lanes], ur[k_lanes], ui[k_lanes];
     for (std::size_t l = 0; l < k_lanes; ++l) {
         const std::size_t t = t0 + l;
-        // Direct part: the sources of the shells before bs[t] (Eq. T).
+        // Direct part: the sources of the shells before bs[t] (T).
         const std::size_t ne = t < s.n ? s.start[s.bs[t]] : 0;
         const double wx = s.wx[t], wy = s.wy[t];
         double dr_ = 0, di_ = 0;
@@ -301,7 +302,7 @@ WS_ISA_FNS(v0, , 4)
 WS_ISA_FNS(v3, WAKESWEEP_TARGET_V3, 4)
 WS_ISA_FNS(v4, WAKESWEEP_TARGET_V4, 4)
 
-// Terms P(tau) = the fewest with tau^P (1 + tau) / (1 - tau) <= k_eps (Eq. S4), tabulated at
+// Terms P(tau) = the fewest with tau^P (1 + tau) / (1 - tau) <= k_eps (S3), tabulated at
 // tau = k_tau_max i / k_ptab, i = 0 ... k_ptab; a target takes the entry at or above its tau.
 constexpr double k_tau_max = 0.5;
 constexpr double k_eps = 1e-14;
@@ -381,7 +382,7 @@ void wake_sums(PointsView v, const double* gamma, double R, double* K_re, double
     const int pmax = terms_for(k_tau_max);
     const double R2 = R * R;
     double* src = ws.src.data();
-    double c0 = 0; // sum G (Eq. K)
+    double c0 = 0; // sum G ((K))
     for (std::size_t j = 0; j < n; ++j) {
         double* s = src + (j / B) * s_count * B + j % B;
         const double x = v.re[j], y = v.im[j], g = gamma[j], z2 = x * x + y * y;
@@ -409,7 +410,7 @@ void wake_sums(PointsView v, const double* gamma, double R, double* K_re, double
         ws.sur[t] = u * x, ws.sui[t] = u * y;  // u = R / conj z
         ws.svr[t] = u * x, ws.svi[t] = -u * y; // v = R / z
     }
-    // Largest rho of the shells b ... (exact, from the data), and the suffix moments (Eq. S2).
+    // Largest rho of the shells b ... (exact, from the data), and the suffix moments (S2).
     double* rho_max = ws.rho_max.data();
     rho_max[k_shells] = 0;
     for (int b = k_shells - 1; b >= 0; --b) {
@@ -482,7 +483,7 @@ void wake_sums(PointsView v, const double* gamma, double R, double* K_re, double
         for (std::size_t k = 0; k < nJ; ++k) {
             const std::size_t j = J * B + k;
             const double x = v.re[j], y = v.im[j], z2 = x * x + y * y;
-            // Eq. K: K = V + (R^2 conj(T) / z - sum G) / z, 1/z = conj(z) / |z|^2.
+            // (K): K = V + (R^2 conj(T) / z - sum G) / z, 1/z = conj(z) / |z|^2.
             const double izr = x / z2, izi = -y / z2;
             const double tr_ = T_re[j], ti_ = -T_im[j]; // conj T
             const double ar = R2 * (tr_ * izr - ti_ * izi) - c0;

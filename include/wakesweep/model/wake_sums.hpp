@@ -26,7 +26,7 @@
 //     sqrt 2 in rho per shell); c_p of each shell are summed over the shells outside it (suffix
 //     sums, in shell order). Target i expands the shells from the first b with
 //     tau_i = rho_i max_{shells >= b} rho <= 0.5, with the fewest P such that (S3) <= 1e-14 at
-//     tau_i (49 at 0.5, 9 at 0.03); the vortices of the shells before b (pairs near the circle,
+//     tau_i (49 at 0.5, 10 at 0.03); the vortices of the shells before b (pairs near the circle,
 //     few in a wake) are summed directly, as the reference does. A shell's moments stop at the
 //     P of min(rho_max(all) rho_max(shells >= b), 0.5), a bound on the tau of every pair that
 //     uses them, so far shells cost few terms.
@@ -37,7 +37,7 @@
 // cauchy_sum_reference (tests/unit/test_wake_sums.cpp).
 //
 // The vortices are cut into blocks; a block pair (I, J > I) is one task that adds to both
-// blocks (symmetric pairs), a diagonal block sums its ordered pairs. Every task writes its
+// blocks (symmetric pairs), a diagonal block its own pairs once each. Every task writes its
 // column part to its own slot and the slots are added in block order afterwards; each image
 // target (in groups of 8) is summed by one thread, the moments serially in a fixed order; so
 // the result does not depend on the thread count or the schedule (bit-identical).
