@@ -195,8 +195,8 @@ WAKESWEEP_INLINE void task_body(std::size_t I, std::size_t nb, std::size_t n, st
 
 // ---- The image sums T ((T), S1-S3 of the header): shells about the centre. ----
 
-// Shell of a vortex: b = -ilogb(rho^2) clamped to [0, k_shells - 1] (rho^2 in (2^-b-1, 2^-b]:
-// a factor sqrt 2 in rho per shell); the last shell holds every vortex beyond 2^31.5 R.
+// Shell of a vortex: b = -ilogb(rho^2), rho^2 in [2^-b, 2^(1-b)) (a factor sqrt 2 in rho per
+// shell), 0 for rho >= 1 (on the circle); the last shell holds every vortex beyond 2^31 R.
 constexpr int k_shells = 64;
 constexpr std::size_t k_lanes = 8; // targets per Horner group (one SIMD register on AVX-512)
 
@@ -390,8 +390,9 @@ void wake_sums(PointsView v, const double* gamma, double R, double* K_re, double
         c0 += g;
         const double rho2 = R2 / z2;
         ws.rho[j] = std::sqrt(rho2);
-        ws.shell[j] =
-            static_cast<unsigned char>(rho2 >= 1.0 ? 0 : std::min(-std::ilogb(rho2), k_shells - 1));
+        ws.shell[j] = static_cast<unsigned char>(rho2 >= 1.0      ? 0
+                                                 : rho2 < 0x1p-62 ? k_shells - 1
+                                                                  : -std::ilogb(rho2));
     }
     // Counting sort of the vortices by shell (stable: source order within a shell).
     std::size_t* start = ws.start.data();
