@@ -34,6 +34,10 @@ wakesweep_suite(engine_tests engine)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/CMakeLists.txt)
   add_subdirectory(mpi)
 endif()
+# No test name may hold ';' (test_names.sh says why).
+add_test(NAME test_names COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_names.sh
+         $<TARGET_FILE:unit_tests> $<TARGET_FILE:validation_tests> $<TARGET_FILE:engine_tests>)
+set_tests_properties(test_names PROPERTIES LABELS unit)
 # jobs/ cluster scripts against stub sbatch/srun/qsub/mpirun (and the real binary under srun).
 add_test(NAME jobs_scripts COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/jobs/test_jobs.sh
          ${PROJECT_SOURCE_DIR} $<TARGET_FILE:wakesweep_cli>)

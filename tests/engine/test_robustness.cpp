@@ -181,7 +181,7 @@ TEST_CASE("two runs started at once on one directory: one runs, the other exits 
 // --- 2. write errors ------------------------------------------------------------------------
 
 TEST_CASE("a file-size limit (EFBIG) fails the cases it hits: exit 1, one-line message, no "
-          "crash, no .part; the resume equals a clean run",
+          "crash, no .part, the resume equals a clean run",
           "[robustness][disk]") {
     const fs::path dir = scratch("efbig");
     // Cases of 20 and of 200 steps: the short ones fit under the limit, the long ones not.
@@ -304,7 +304,7 @@ TEST_CASE("a full tmpfs (ENOSPC): cases fail with the errno, the resume after sp
 
 // --- 3. inputs never overwritten --------------------------------------------------------------
 
-TEST_CASE("the input study is never overwritten; -o \"\" and another study's directory are "
+TEST_CASE("the input study is never overwritten, -o \"\" and another study's directory are "
           "refused",
           "[robustness][inputs]") {
     const fs::path dir = scratch("inputs");
@@ -359,7 +359,7 @@ TEST_CASE("another study is told from the same study written by another path or 
 
 // --- 4. located input errors ------------------------------------------------------------------
 
-TEST_CASE("a study without base runs on the defaults; null sweep elements are located",
+TEST_CASE("a study without base runs on the defaults, null sweep elements are located",
           "[robustness][inputs]") {
     const fs::path dir = scratch("located");
     const fs::path no_base =
@@ -489,7 +489,7 @@ bool has_fletcher32(const io::hdf5::DataSet& d) {
 
 } // namespace
 
-TEST_CASE("every chunked dataset carries Fletcher-32; verify finds a flipped byte, run --verify "
+TEST_CASE("every chunked dataset carries Fletcher-32, verify finds a flipped byte, run --verify "
           "runs that case again",
           "[robustness][checksum]") {
     io::hdf5::silence_errors();

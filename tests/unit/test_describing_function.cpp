@@ -39,7 +39,7 @@ CaseSpec seed_case() {
 
 } // namespace
 
-TEST_CASE("spring laws: zero coefficients are the linear spring exactly; slopes",
+TEST_CASE("spring laws: zero coefficients are the linear spring exactly, slopes",
           "[unit][nonlinear]") {
     const PitchNonlinearSpec zero;
     for (double da : {-0.7, -1e-3, 0.0, 2e-5, 0.3})

@@ -127,7 +127,7 @@ TEST_CASE("LCO oracle: its Wagner fit matches Theodorsen's C, its flutter speed 
 }
 
 TEST_CASE("cubic pitch spring past flutter, flat wake: LCO amplitude within 2 % and frequency "
-          "within 0.5 % of the Wagner oracle; describing function beside",
+          "within 0.5 % of the Wagner oracle, describing function beside",
           "[validation][lco][cubic]") {
     // beta = 40 about alpha_e = 0: LCOs of 4.4 deg (1.1 U_F) and 6.5 deg (1.2 U_F), both past
     // U_D = 1.0507 U_F, where stable static equilibria coexist (+-2.81 deg at 1.1 U_F).
