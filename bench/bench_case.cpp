@@ -10,6 +10,7 @@
 //   wake_eval/<kind>/<N>/<threads>    one wake evaluation of that wake with N vortices
 //   long_record/<T>s/far_wake_<D>/1   an aeroelastic record of T = 3, 10, 20 s at dt = 2 ms
 //                                     near flutter, full wake (D = 0) or far wake at D chords
+//                                     (default solver.far_wake.skip; _skip0: neighbours only)
 // kind = direct, fmm (fmm_tolerance 1e-10) or auto. Counters from the best iteration;
 // step_cpu_seconds is the largest CPU time of the team's threads (see bench_vortex_sums.cpp),
 // case_cpu_seconds the process CPU time of the case (all threads).
@@ -218,7 +219,8 @@ void bench_long_case(benchmark::State& state, KernelKind kind, int threads) {
 // A long aeroelastic record: the paper's section (sigma 0.1, mu 0.05, f_z 2.5 Hz, f_alpha
 // 5 Hz) about alpha_e = 0 at 23 m/s (just below its flutter speed), 0.5 deg pitch
 // perturbation, dt = 2 ms, kernel auto, far wake at `distance` chords (0 = full wake).
-void bench_long_record(benchmark::State& state, double t_end, double distance) {
+void bench_long_record(benchmark::State& state, double t_end, double distance,
+                       int skip = FarWakeSpec{}.skip) {
     CaseSpec spec;
     spec.section.sigma = 0.1, spec.section.mu = 0.05;
     spec.section.f_x_hz = 12.5, spec.section.f_z_hz = 2.5, spec.section.f_alpha_hz = 5.0;
@@ -232,6 +234,7 @@ void bench_long_record(benchmark::State& state, double t_end, double distance) {
     spec.solver.kernel = KernelKind::automatic;
     spec.solver.threads = 1;
     spec.solver.far_wake.distance = distance;
+    spec.solver.far_wake.skip = skip;
     spec.output.wake_every = 0;
     time_runs(state, spec);
 }
@@ -248,6 +251,15 @@ const int k_registered = [] {
                 ->Unit(benchmark::kSecond)
                 ->Iterations(1);
         }
+    for (const double t_end : {3.0, 10.0, 20.0}) {
+        const std::string name =
+            "long_record/" + std::to_string(static_cast<int>(t_end)) + "s/far_wake_5_skip0/1";
+        benchmark::RegisterBenchmark(
+            name.c_str(), [=](benchmark::State& s) { bench_long_record(s, t_end, 5.0, 0); })
+            ->UseManualTime()
+            ->Unit(benchmark::kSecond)
+            ->Iterations(1);
+    }
     for (const KernelKind kind : {KernelKind::direct, KernelKind::fmm})
         for (const std::size_t n : {1000, 3000, 10000})
             for (const int threads : {1, 2}) {

@@ -77,6 +77,8 @@ std::string restart_conflict(const CaseSpec& previous, const Checkpoint& c, cons
     check("solver.vortex_core", ps.vortex_core, ns.vortex_core, wake);
     check("solver.far_wake.distance", ps.far_wake.distance, ns.far_wake.distance, wake);
     check("solver.far_wake.spacing", ps.far_wake.spacing, ns.far_wake.spacing, wake);
+    check("solver.far_wake.skip", static_cast<double>(ps.far_wake.skip),
+          static_cast<double>(ns.far_wake.skip), wake);
     if (!why.empty()) return why;
     if (std::llround(ns.t_end / ns.dt) <= c.step)
         return "solver.t_end = " + text(ns.t_end) + " s is not after the checkpoint's time " +

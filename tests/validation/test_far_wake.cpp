@@ -5,8 +5,8 @@
 // (20 m/s, decaying) and past it (25 m/s, growing). Tolerances, from the issue: normal force
 // and moment within 0.1 % RMS of the full wake's, decay rate within 0.005 1/s (measured:
 // 3e-5 and 7e-5 RMS, 6e-5 1/s); Kelvin's theorem Gamma_b + sum Gamma_j = Gamma_b0 to
-// round-off with the amalgamated wake. The record is short for the test's sake; 6- to 20-s
-// records are in docs/numerics.md and bench/ (long_record).
+// round-off with the amalgamated wake. The record is short for the test's sake; 20-s
+// records against the full wake (FMM) are in docs/numerics.md and bench/ (long_record).
 #include "wakesweep/model/far_wake.hpp"
 #include "wakesweep/model/simulation.hpp"
 
@@ -33,7 +33,7 @@ struct Record final : Observer {
     }
 };
 
-CaseSpec seed_case(double u, double far_distance) {
+CaseSpec seed_case(double u, double far_distance, int skip = FarWakeSpec{}.skip) {
     CaseSpec c;
     c.section.chord = 1.0, c.section.sigma = 0.1, c.section.mu = 0.05;
     c.section.f_x_hz = 12.5, c.section.f_z_hz = 2.5, c.section.f_alpha_hz = 5.0;
@@ -45,6 +45,7 @@ CaseSpec seed_case(double u, double far_distance) {
     c.solver.dt = 2e-3, c.solver.t_end = 1.0;
     c.solver.kernel = KernelKind::automatic;
     c.solver.far_wake.distance = far_distance;
+    c.solver.far_wake.skip = skip;
     c.output.wake_every = 0;
     return c;
 }
@@ -87,7 +88,7 @@ TEST_CASE("far wake: loads and decay rate of the full wake, Kelvin to round-off"
 
 TEST_CASE("far-wake amalgamation conserves circulation and its first moment", "[far_wake]") {
     FarWakeSpec spec;
-    spec.distance = 5.0, spec.spacing = 0.1;
+    spec.distance = 5.0, spec.spacing = 0.1, spec.skip = 0; // neighbours only (the first method)
     auto amalgamate = [&](std::vector<double>& x, std::vector<double>& z, std::vector<double>& g) {
         std::size_t m = x.size();
         for (int pass = 0; pass < 50; ++pass) // repeated, as every step does
@@ -144,4 +145,126 @@ TEST_CASE("far-wake amalgamation conserves circulation and its first moment", "[
         CHECK(kept[0] < 250 + 50 + 56 + 20);
         CHECK(kept[1] < 250 + 50 + 236 + 20);
     }
+}
+
+namespace {
+// A two-row vortex street with mixed signs, index 0 oldest (furthest downstream), 0.02 chords
+// apart: the circulation changes sign every half_wave chords (a wake shed by an oscillating
+// section) and each sign sits in its own row (z offset by its sign), with a weak vortex of the
+// opposite sign sprinkled in every 7th place, so that same-sign vortices are separated by
+// opposite ones at every scale.
+void street(std::size_t n, double x0, double half_wave, std::vector<double>& x,
+            std::vector<double>& z, std::vector<double>& g) {
+    x.resize(n), z.resize(n), g.resize(n);
+    for (std::size_t j = 0; j < n; ++j) {
+        x[j] = x0 - 0.02 * static_cast<double>(j);
+        g[j] = 1e-3 * std::cos(k_pi * x[j] / half_wave) *
+               (1.0 + 0.1 * std::cos(static_cast<double>(j)));
+        if (j % 7 == 3) g[j] = -0.05 * g[j];
+        z[j] = 0.1 * std::sin(0.3 * x[j]) + (g[j] >= 0.0 ? 0.15 : -0.15);
+    }
+}
+struct Moments {
+    double G = 0, Gx = 0, Gz = 0, absG = 0, absGr = 0;
+};
+Moments moments(const std::vector<double>& x, const std::vector<double>& z,
+                const std::vector<double>& g, std::size_t n) {
+    Moments m;
+    for (std::size_t j = 0; j < n; ++j) {
+        m.G += g[j], m.Gx += g[j] * x[j], m.Gz += g[j] * z[j], m.absG += std::abs(g[j]);
+        m.absGr += std::abs(g[j]) * std::hypot(x[j], z[j]);
+    }
+    return m;
+}
+} // namespace
+
+// The default method (skip > 0): a vortex merges with the nearest earlier vortex of its sign
+// over up to `skip` vortices of the opposite sign, so that the rows of an oscillating wake merge
+// within each row. Each merge is a convex combination of two same-sign vortices, so every
+// amalgamation keeps sum G (Kelvin) and sum G z to round-off (reference: exact conservation,
+// tolerance 1e-14 of sum |G| and sum |G| |z|, a few ulps per merge), and the count of the wake
+// beyond the distance is bounded: it no longer grows with one vortex per sign change.
+TEST_CASE("far-wake amalgamation over opposite signs: moments kept, count bounded", "[far_wake]") {
+    FarWakeSpec spec;
+    spec.distance = 5.0, spec.spacing = 0.1, spec.skip = 2;
+    REQUIRE(FarWakeSpec{}.skip == 2); // the default (docs/case-config.md)
+    SECTION("every amalgamation keeps sum G and sum G z of a mixed-sign street") {
+        std::vector<double> x, z, g;
+        street(3000, 60.5, 1.0, x, z, g);
+        std::size_t m = x.size();
+        const std::size_t n0 = m;
+        for (int pass = 0; pass < 50; ++pass) {
+            const Moments a = moments(x, z, g, m);
+            m = amalgamate_far_wake(x.data(), z.data(), g.data(), m, {0.5, 0.0}, {1.0, 0.0}, 1.0,
+                                    spec);
+            const Moments b = moments(x, z, g, m);
+            CHECK(std::abs(b.G - a.G) <= 1e-14 * a.absG);
+            CHECK(std::abs(b.Gx - a.Gx) <= 1e-14 * a.absGr);
+            CHECK(std::abs(b.Gz - a.Gz) <= 1e-14 * a.absGr);
+        }
+        INFO("vortices " << n0 << " -> " << m);
+        CHECK(m < n0 / 4);
+        // merged vortices stay of one sign: nothing of opposite signs was combined
+        std::size_t pos = 0, neg = 0;
+        for (std::size_t j = 0; j < m; ++j) (g[j] >= 0.0 ? pos : neg) += 1;
+        CHECK(pos > 0);
+        CHECK(neg > 0);
+    }
+    SECTION("the count of an oscillating wake stops growing with its length") {
+        std::size_t kept[2][2]; // [skip 0, skip 2][60, 240 chords]
+        for (int method = 0; method < 2; ++method)
+            for (int k = 0; k < 2; ++k) {
+                FarWakeSpec sp = spec;
+                sp.skip = method == 0 ? 0 : 2;
+                std::vector<double> x, z, g;
+                street(k == 0 ? 3000 : 12000, k == 0 ? 60.5 : 240.5, 1.0, x, z, g);
+                std::size_t m = x.size();
+                for (int pass = 0; pass < 50; ++pass)
+                    m = amalgamate_far_wake(x.data(), z.data(), g.data(), m, {0.5, 0.0}, {1.0, 0.0},
+                                            1.0, sp);
+                kept[method][k] = m;
+            }
+        INFO("skip 0: " << kept[0][0] << " / " << kept[0][1] << ", skip 2: " << kept[1][0] << " / "
+                        << kept[1][1] << " vortices at 60 / 240 chords");
+        // neighbours only: at least one more vortex per sign change (180 more changes)
+        CHECK(kept[0][1] > kept[0][0] + 180);
+        // over opposite signs: beyond s(xi) > 2 half-waves (xi > 22 chords) each row merges
+        // on its own, about 2 * spacing^-1 D^2 / xi more vortices in all however long the wake
+        CHECK(kept[1][1] <= kept[1][0] + 10);
+    }
+}
+
+// The same bound in a simulation (reference: the count of the neighbours-only method, which
+// grows by about two vortices per cycle of the motion, 3.6 Hz near flutter): at 23 m/s the
+// default method keeps at 6 s at most 10 vortices more than at 3 s, neighbours only more than
+// 15 (measured: see docs/numerics.md).
+TEST_CASE("far wake: the vortex count of an oscillating aeroelastic record stays bounded",
+          "[validation][far_wake]") {
+    struct Count final : Observer {
+        std::vector<double> t;
+        std::vector<std::int64_t> n;
+        void history(const HistorySample& s) override {
+            t.push_back(s.time), n.push_back(s.n_vortices);
+        }
+        void wake(const WakeSnapshot&) override {}
+        std::int64_t at(double time) const {
+            for (std::size_t k = 0; k < t.size(); ++k)
+                if (t[k] >= time - 1e-9) return n[k];
+            return n.back();
+        }
+    };
+    std::int64_t grew[2];
+    for (const int skip : {0, 2}) {
+        CaseSpec c = seed_case(23.0, 5.0, skip);
+        c.solver.t_end = 6.0, c.solver.kernel = KernelKind::direct;
+        Count count;
+        Simulation(c).run(count);
+        INFO("skip " << skip << ": " << count.at(3.0) << " vortices at 3 s, " << count.at(6.0)
+                     << " at 6 s");
+        REQUIRE(count.t.back() > 5.99);
+        grew[skip == 0 ? 0 : 1] = count.at(6.0) - count.at(3.0);
+        CHECK(count.at(6.0) < 250);
+    }
+    CHECK(grew[0] > 15);
+    CHECK(grew[1] <= 10);
 }

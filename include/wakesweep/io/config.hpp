@@ -9,7 +9,7 @@
 //   motion:  type free initial.{Hx Hz alpha_deg Hx_dot Hz_dot alpha_dot_deg Gamma_b}
 //            pitch.{amplitude_deg frequency_hz phase_deg} plunge.{amplitude frequency_hz phase_deg}
 //   solver:  dt t_end wake vortex_core shedding shed_offset divergence.{max_alpha_deg max_H}
-//            kernel fmm_tolerance threads far_wake.{distance spacing}
+//            kernel fmm_tolerance threads far_wake.{distance spacing skip}
 //   output:  history_every wake_every
 // Enum values are the C++ enumerator names (solver.kernel: direct reference fmm auto, where
 // auto is KernelKind::automatic). motion.free is a list of distinct entries of

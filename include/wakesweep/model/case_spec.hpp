@@ -117,6 +117,10 @@ struct DivergenceSpec {
 struct FarWakeSpec {
     double distance = 0.0; // [chords]
     double spacing = 0.1;  // merge spacing at `distance`, growing as (xi / distance)^2 [chords]
+    // A vortex may merge with the nearest earlier vortex of its sign up to `skip` places back in
+    // shedding order, over vortices of the opposite sign (the rows of an oscillating wake merge
+    // within each row, which bounds its count); 0 = neighbours only (the method before).
+    int skip = 2;
 };
 
 struct SolverSpec {

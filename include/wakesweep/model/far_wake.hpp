@@ -1,16 +1,21 @@
 #pragma once
 // Far-wake model (solver.far_wake, docs/numerics.md): vortices more than `distance` chords
 // behind the trailing edge are amalgamated, in the spirit of Spalart's merging (J. Comput.
-// Phys. 1988; criterion growing with the distance from the body). Two vortices that are
-// neighbours in shedding order, both beyond the distance, of the same sign and closer than
+// Phys. 1988; criterion growing with the distance from the body). A vortex beyond the
+// distance and the nearest earlier vortex of its sign in shedding order, found over at most
+// `skip` vortices of the opposite sign (skip 0: its neighbour only), also beyond the distance
+// and closer than
 //   s(xi) = spacing * (xi / distance)^2 chords     (xi: chords behind the trailing edge)
 // become one with the sum of their circulations at their circulation-weighted centroid:
 //   G = G_a + G_b,   z = (G_a z_a + G_b z_b) / G,
-// which conserves the circulation (Kelvin's theorem, to round-off) and its first moment
-// (the linear impulse of the wake, the far field's leading terms). Since s grows like xi^2,
-// a wake of one sign beyond the distance keeps about distance / spacing vortices however
-// long it grows; an oscillating wake keeps in addition one vortex per sign change (two per
-// cycle of the motion), so its count still grows, slowly (docs/numerics.md).
+// a convex combination (same signs only), which conserves the circulation (Kelvin's theorem,
+// to round-off) and its first moment (the linear impulse of the wake, the far field's
+// leading terms). Since s grows like xi^2, a wake of one sign beyond the distance keeps about
+// distance / spacing vortices however long it grows. With skip 0 an oscillating wake keeps in
+// addition one vortex per sign change (two per cycle), so its count grows linearly; with
+// skip > 0 the two rows of the vortex street merge within each row once s exceeds the
+// wavelength, and the count is bounded (docs/numerics.md). The order of the vortices in
+// storage is kept; with skip > 0 it need not be their order along the stream.
 
 #include "wakesweep/model/case_spec.hpp"
 
