@@ -14,30 +14,33 @@ namespace {
 
 // clang-format off
 // Fitted (least squares in relative error) to the CPU time of `wakesweep case` runs on the
-// 2-core AMD EPYC (Zen 5) development machine, 17 Dec 2026, under the load of other builds
-// (load average 10-13), native ISA (AVX-512), one kernel thread (solver.threads 1,
-// OMP_NUM_THREADS=1), best of two for the short ones: the seed section on springs at
-// 23 m/s, dt = 2 ms. Measured [s] (model):
-//   direct, full wake:  500 / 1000 / 2000 / 3000 steps   0.25 / 1.47 / 7.14 / 20.2  (0.23 / 1.22 / 7.17 / 21.4)
-//   fmm, full wake:     1000 / 2000 / 4000 steps         2.07 / 6.05 / 28.4         (1.95 / 6.84 / 25.5)
-//   auto, full wake:    3000 steps                       15.5                       (13.9)
-//   far wake D = 5:     3 / 10 / 20 s (auto)             0.32 / 1.22 / 3.09         (0.32 / 1.32 / 3.39)
-//                       10 s at 10 m/s (auto)            2.51                       (2.72)
-//                       10 s (direct)                    1.54                       (1.32)
-//   flat wake:          1000 / 4000 steps                0.60 / 19.8                (fitted exactly)
-// The direct and FMM fits cross at N = 1194 vortices, where model::wake_fmm_preferred
-// switches (1200). `plan` scales all of them by its probe or by finished cases.
+// 2-core AMD EPYC (Zen 5) development machine, 17 Dec 2026, native ISA (AVX-512), one kernel
+// thread (solver.threads 1): the seed section on springs at 23 m/s, dt = 2 ms. The free-wake
+// constants were re-fitted after the expansion-based wake_sums and the per-ISA FMM (10:15 UTC,
+// two nice-19 jobs in the background). Measured [s] (model):
+//   direct, full wake:  500 / 1000 / 3000 steps          0.22 / 0.70 / 9.51         (0.19 / 0.80 / 9.09)
+//   fmm, full wake:     1000 / 4000 steps                1.47 / 21.2                (fitted exactly)
+//   far wake D = 5:     3 / 10 / 20 s (auto, skip 2)     0.45 / 1.38 / 2.65
+//   flat wake:          1000 / 4000 steps                0.60 / 19.8                (fitted exactly,
+//                                                        before the re-fit)
+// These direct and FMM fits cross at N ~ 3900 vortices (AVX-512); model::wake_fmm_preferred
+// switches at 2300 (the AVX2 crossover). `plan` scales all of them by its probe or by
+// finished cases.
 constexpr double k_c0 = 2.0e-3;                 // start-up of a case [s]
 constexpr double k_flat_per_vortex = 7.6e-7;    // per step and vortex, flat wake [s]
 constexpr double k_flat_per_pair = 6.4e-10;     // per step and vortex pair, flat wake [s]
-constexpr double k_per_vortex = 1.26e-6;        // per step and vortex, free wake, direct [s]
-constexpr double k_per_pair = 1.74e-9;          // per step and vortex pair, free wake, direct [s]
-constexpr double k_fmm_per_step = 4.6e-4;       // per step, FMM trees and parallel regions [s]
-constexpr double k_fmm_per_vortex = 2.95e-6;    // per step and vortex, FMM [s]
+constexpr double k_per_vortex = 1.39e-6;        // per step and vortex, free wake, direct [s]
+constexpr double k_per_pair = 3.12e-10;         // per step and vortex pair, free wake, direct [s]
+constexpr double k_fmm_per_step = 1.9e-4;       // per step, FMM trees and parallel regions [s]
+constexpr double k_fmm_per_vortex = 2.56e-6;    // per step and vortex, FMM [s]
 // The far wake's amalgamated part before the sign changes add to it, in D / spacing: the
 // counts of the runs above (n_vortices at the end: 150, 205, 277 at 23 m/s, 353 at 10 m/s;
 // model 156, 208, 283, 347).
 constexpr double k_far_base = 0.5;
+// With far_wake.skip > 0 same-sign vortices merge across the opposite ones, so the count is
+// bounded: 145 / 152 / 154 at 3 / 10 / 20 s for D = 5 and 280 / 298 / 297 for D = 10 (same
+// section, 23 m/s): about 0.85 D / spacing beyond the near wake, no growth.
+constexpr double k_far_base_bounded = 0.85;
 // clang-format on
 
 bool uses_fmm(const model::CaseSpec& spec, double vortices) {
@@ -88,8 +91,9 @@ FarWake far_wake(const model::CaseSpec& spec) {
     const double u = std::abs(spec.flow.u_inf), dt = spec.solver.dt;
     if (!(fw.distance > 0.0) || !(u > 0.0) || !(dt > 0.0) || !(fw.spacing > 0.0)) return w;
     w.near = fw.distance * spec.section.chord / (u * dt);
-    w.base = k_far_base * fw.distance / fw.spacing;
-    w.growth = sign_changes_per_second(spec) * dt;
+    const bool bounded = fw.skip > 0;
+    w.base = (bounded ? k_far_base_bounded : k_far_base) * fw.distance / fw.spacing;
+    w.growth = bounded ? 0.0 : sign_changes_per_second(spec) * dt;
     // m = base + growth m: every vortex beyond D kept until then (growth < 1: fewer than one
     // sign change per step).
     w.kept = w.growth < 1.0 ? w.base / (1.0 - w.growth) : std::numeric_limits<double>::infinity();

@@ -61,7 +61,14 @@ TEST_CASE("plan cost: the far wake's vortex count follows the program's", "[stud
     REQUIRE(sim.run(last).status == model::CaseStatus::completed);
     const double expected = study::expected_vortices(spec, 1500.0);
     INFO("program " << last.n_vortices << ", model " << expected);
-    CHECK(expected == Approx(static_cast<double>(last.n_vortices)).epsilon(0.25));
+    CHECK(expected == Approx(static_cast<double>(last.n_vortices)).epsilon(0.1));
+    // The default far wake (skip 2) keeps a bounded count (145 / 152 / 154 vortices at 3 / 10 /
+    // 20 s, docs/numerics.md); merging neighbours only (skip 0) grows by a vortex per sign change.
+    CHECK(study::expected_vortices(spec, 10000.0) == study::expected_vortices(spec, 5000.0));
+    model::CaseSpec neighbours = spec;
+    neighbours.solver.far_wake.skip = 0;
+    CHECK(study::expected_vortices(neighbours, 10000.0) >
+          study::expected_vortices(neighbours, 5000.0) + 30.0);
     CHECK(study::expected_vortices(record(3.0, 0.0, model::KernelKind::automatic), 1500.0) ==
           1501.0);
 }
@@ -78,9 +85,8 @@ TEST_CASE("plan cost: a far-wake case costs far less than the full wake and grow
         const double full20 = study::expected_cost(record(20.0, 0.0, kernel));
         CHECK(far10 < full10 / 5.0);
         CHECK(far20 < full20 / 10.0);
-        // Linear but for the far wake's slow growth (one vortex per sign change of the shed
-        // circulation): the program's 20-s record took 2.6x its 10-s one (docs/performance.md,
-        // 1.06 and 2.79 s); the full wake grows like t_end^2 (FMM) to t_end^3 (direct).
+        // Linear (a bounded count: the program's 20-s record took 1.9x its 10-s one,
+        // docs/performance.md); the full wake grows like t_end^2 (FMM) to t_end^3 (direct).
         CHECK(far20 / far10 > 1.9);
         CHECK(far20 / far10 < 3.0);
         CHECK(full20 / full10 > 3.5);
@@ -92,20 +98,22 @@ TEST_CASE("plan cost: a step costs O(N) with the FMM and O(N^2) with the direct 
     const model::CaseSpec fmm = record(40.0, 0.0, model::KernelKind::fmm);
     const model::CaseSpec direct = record(40.0, 0.0, model::KernelKind::direct);
     // Full wake: N = k + 1 after k steps. Doubling N doubles an FMM step (plus its fixed part)
-    // and about quadruples a direct one.
+    // and about quadruples a direct one (at N = 32000, where the pairs outweigh the per-vortex
+    // work).
     const double fmm_ratio = step_cost(fmm, 16000.0) / step_cost(fmm, 8000.0);
-    const double direct_ratio = step_cost(direct, 16000.0) / step_cost(direct, 8000.0);
+    const double direct_ratio = step_cost(direct, 64000.0) / step_cost(direct, 32000.0);
     CHECK(fmm_ratio > 1.8);
     CHECK(fmm_ratio < 2.05);
-    CHECK(direct_ratio > 3.6);
+    CHECK(direct_ratio > 3.5);
     CHECK(direct_ratio < 4.05);
     // So over a whole case (sum of N over the steps) t_end^2 against t_end^3.
     const double fmm_case = study::expected_cost(record(40.0, 0.0, model::KernelKind::fmm)) /
                             study::expected_cost(record(20.0, 0.0, model::KernelKind::fmm));
     CHECK(fmm_case == Approx(4.0).epsilon(0.1));
+    // (direct: the pairs' t_end^3 part, 2/3 of a 40-s record, and the per-vortex t_end^2)
     CHECK(study::expected_cost(direct) /
               study::expected_cost(record(20.0, 0.0, model::KernelKind::direct)) >
-          7.0);
+          6.0);
     // `auto` is the direct sum below model::wake_fmm_preferred's crossover and the FMM above.
     const model::CaseSpec automatic = record(40.0, 0.0, model::KernelKind::automatic);
     REQUIRE(!model::wake_fmm_preferred(500));
