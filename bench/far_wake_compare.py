@@ -1,14 +1,24 @@
 #!/usr/bin/python3
 """Compare far-wake case files against a full-wake reference (issue 11, docs/numerics.md,
 "Far wake": the long-record table was made with it, from `wakesweep case` files).
-usage: compare.py REF.h5 FAR.h5 [FAR.h5 ...]"""
+usage: compare.py REF.h5[+CONT.h5] FAR.h5 [FAR.h5 ...]
+REF.h5+CONT.h5: a reference run in two parts, an interrupted case file and the file of its
+`wakesweep case ... --restart REF.h5` continuation (which holds the steps after the
+checkpoint only), joined in time."""
 import sys, re, os
 import numpy as np, h5py
 
-def load(p, n=None):
+def load_one(p, n=None):
     with h5py.File(p, "r", locking=False) as f:
         d = {k: f[k][()][:n] for k in ("time", "Fn", "M", "alpha", "n_vortices")}
-        d["status"] = f.attrs["status"].decode() if "status" in f.attrs else "partial"
+        s = f.attrs.get("status", b"partial")
+        d["status"] = s.decode() if isinstance(s, bytes) else str(s)
+    return d
+
+def load(p, n=None):
+    parts = [load_one(q) for q in p.split("+")]
+    d = {k: np.concatenate([q[k] for q in parts])[:n] for k in parts[0] if k != "status"}
+    d["status"] = parts[-1]["status"]
     return d
 
 def rate(t, a):
@@ -27,6 +37,7 @@ def amplitude(t, a, last=2.0):
     return 0.5 * (a[mx].mean() - a[mn].mean()) * 180 / np.pi
 
 def cpu(p):
+    if "+" in p: return sum(cpu(q) for q in p.split("+"))
     log = re.sub(r"\.h5$", ".log", p)
     if not os.path.exists(log): return float("nan")
     s = open(log).read()
