@@ -16,21 +16,36 @@
 
 using namespace wakesweep::model;
 
+namespace {
+
+struct Sheet {
+    std::vector<double> x, z, gamma;
+};
+
+// n vortices on a sheet behind the plate that rolls up near its start: spacing ds [m],
+// roll-up wavenumber k [1/m], small random offsets and strengths from seed.
+Sheet rolled_sheet(std::size_t n, double ds, double k, unsigned seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    Sheet w{std::vector<double>(n), std::vector<double>(n), std::vector<double>(n)};
+    for (std::size_t j = 0; j < n; ++j) {
+        const double s = ds * static_cast<double>(j);
+        w.x[j] = 0.55 + s + 0.05 * std::cos(k * s) * std::exp(-s);
+        w.z[j] = 0.05 * std::sin(k * s) * std::exp(-s) + 0.002 * u(rng);
+        w.gamma[j] = 0.01 * u(rng);
+    }
+    return w;
+}
+
+} // namespace
+
 TEST_CASE("vortex core correction equals the all-pairs sum", "[core]") {
     FlowParams flow;
     flow.u_inf = 10.0;
     PlateKinematics kin;
     kin.alpha = 0.05;
-    std::mt19937_64 rng(4);
-    std::uniform_real_distribution<double> u(-1.0, 1.0);
     const std::size_t n = 1500;
-    std::vector<double> x(n), z(n), g(n);
-    for (std::size_t j = 0; j < n; ++j) { // a sheet with a dense roll-up, 4 mm spacing
-        const double s = 0.004 * static_cast<double>(j);
-        x[j] = 0.55 + s + 0.05 * std::cos(40 * s) * std::exp(-s);
-        z[j] = 0.05 * std::sin(40 * s) * std::exp(-s) + 0.002 * u(rng);
-        g[j] = 0.01 * u(rng);
-    }
+    const auto [x, z, g] = rolled_sheet(n, 0.004, 40.0, 4); // dense roll-up, 4 mm spacing
     const double rc = 0.01, rc2 = rc * rc, cut2 = 37.0 * rc2;
     for (const KernelKind kind : {KernelKind::direct, KernelKind::fmm}) {
         WakeEvaluator a(n), b(n);
@@ -70,16 +85,8 @@ TEST_CASE("a vortex core keeps the FMM for the long-range sum", "[core][fmm]") {
     flow.u_inf = 10.0;
     PlateKinematics kin;
     kin.alpha = 0.05;
-    std::mt19937_64 rng(7);
-    std::uniform_real_distribution<double> u(-1.0, 1.0);
     const std::size_t n = 3000;
-    std::vector<double> x(n), z(n), g(n);
-    for (std::size_t j = 0; j < n; ++j) {
-        const double s = 0.003 * static_cast<double>(j);
-        x[j] = 0.55 + s + 0.05 * std::cos(30 * s) * std::exp(-s);
-        z[j] = 0.05 * std::sin(30 * s) * std::exp(-s) + 0.002 * u(rng);
-        g[j] = 0.01 * u(rng);
-    }
+    const auto [x, z, g] = rolled_sheet(n, 0.003, 30.0, 7);
     const double rc = 0.01;
     // Local velocities of the wake with the given kernel, core and FMM tolerance.
     auto run = [&](KernelKind kind, double core, double tolerance) {
