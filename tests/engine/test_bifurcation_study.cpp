@@ -5,6 +5,7 @@
 // and test_hysteresis.cpp against the independent oracle tests/support/lco_oracle.hpp); the
 // amplitude bounds here are loose plumbing checks.
 #include "support/cli_runner.hpp"
+#include "support/csv.hpp"
 
 #include "wakesweep/io/hdf5.hpp"
 
@@ -35,33 +36,8 @@ test::CliResult run_cli(const std::string& arguments) {
 const fs::path k_study =
     fs::path(WAKESWEEP_SOURCE_DIR) / "tests" / "engine" / "data" / "bifurcation_flat.yaml";
 
-// A CSV without quoted fields (bifurcation.csv of this study has none) as rows of fields.
-std::vector<std::vector<std::string>> read_csv(const fs::path& path) {
-    std::ifstream in(path);
-    std::vector<std::vector<std::string>> rows;
-    for (std::string line; std::getline(in, line);) {
-        std::vector<std::string> row;
-        std::string field;
-        for (const char c : line) {
-            if (c == ',') {
-                row.push_back(field);
-                field.clear();
-            } else {
-                field += c;
-            }
-        }
-        row.push_back(field);
-        rows.push_back(row);
-    }
-    return rows;
-}
-
-std::size_t column(const std::vector<std::vector<std::string>>& csv, const std::string& name) {
-    for (std::size_t i = 0; i < csv.at(0).size(); ++i)
-        if (csv[0][i] == name) return i;
-    FAIL("no column " << name);
-    return 0;
-}
+using test::column;
+using test::read_csv;
 
 } // namespace
 

@@ -6,6 +6,7 @@
 // index rebuilt from the case files. Cases are short (20-250 steps) to keep this fast.
 
 #include "support/cli_runner.hpp"
+#include "support/csv.hpp"
 #include "wakesweep/io/case_writer.hpp"
 #include "wakesweep/io/hdf5.hpp"
 
@@ -65,49 +66,8 @@ Result run_cli(const std::string& arguments) {
     return test::run_cli("study_cli", arguments);
 }
 
-// summary.csv as rows of fields (RFC 4180 quotes), header first.
-std::vector<std::vector<std::string>> read_csv(const fs::path& path) {
-    std::ifstream in(path);
-    std::vector<std::vector<std::string>> rows;
-    std::vector<std::string> row;
-    std::string field;
-    bool quoted = false;
-    char c = 0;
-    while (in.get(c)) {
-        if (quoted) {
-            if (c == '"') {
-                if (in.peek() == '"') {
-                    field += '"';
-                    in.get(c);
-                } else {
-                    quoted = false;
-                }
-            } else {
-                field += c;
-            }
-        } else if (c == '"') {
-            quoted = true;
-        } else if (c == ',') {
-            row.push_back(field);
-            field.clear();
-        } else if (c == '\n') {
-            row.push_back(field);
-            field.clear();
-            rows.push_back(row);
-            row.clear();
-        } else {
-            field += c;
-        }
-    }
-    return rows;
-}
-
-std::size_t column(const std::vector<std::vector<std::string>>& csv, const std::string& name) {
-    for (std::size_t i = 0; i < csv.at(0).size(); ++i)
-        if (csv[0][i] == name) return i;
-    FAIL("no column " << name);
-    return 0;
-}
+using test::column;
+using test::read_csv;
 
 std::map<std::string, std::string> statuses(const fs::path& out) {
     const auto csv = read_csv(out / "summary.csv");
