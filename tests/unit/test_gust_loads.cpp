@@ -9,6 +9,8 @@
 #include "wakesweep/model/aerodynamics.hpp"
 #include "wakesweep/model/gust.hpp"
 
+#include "support/random_plate.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <functional>
@@ -31,18 +33,7 @@ State random_state(unsigned seed, GustType type) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     State s;
-    s.flow.chord = 1.0 + 0.5 * std::abs(u(rng));
-    s.flow.R = 0.25 * s.flow.chord;
-    s.flow.u_inf = 10.0 + 10.0 * std::abs(u(rng));
-    s.flow.beta = 0.2 * u(rng);
-    s.flow.rho = 1.1 + 0.2 * std::abs(u(rng));
-    s.flow.Gamma_b0 = 0.5 * u(rng);
-    s.kin.H = cplx(u(rng), 0.3 * u(rng));
-    s.kin.H_dot = cplx(2.0 * u(rng), 3.0 * u(rng));
-    s.kin.H_ddot = cplx(10.0 * u(rng), 10.0 * u(rng));
-    s.kin.alpha = 0.4 * u(rng);
-    s.kin.alpha_dot = 3.0 * u(rng);
-    s.kin.alpha_ddot = 20.0 * u(rng);
+    wakesweep::test::random_plate(rng, 0.25, s.flow, s.kin);
     const ConformalMap map = s.kin.map(s.flow);
     for (int j = 0; j < 12; ++j) {
         const cplx zeta = std::polar(s.flow.R * (1.3 + 2.0 * std::abs(u(rng))), 3.1 * u(rng));

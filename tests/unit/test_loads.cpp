@@ -5,6 +5,8 @@
 // difference of the impulse.
 #include "wakesweep/model/aerodynamics.hpp"
 
+#include "support/random_plate.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <random>
@@ -25,18 +27,7 @@ RandomState random_state(unsigned seed, double R_over_l = 0.25) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     RandomState s;
-    s.flow.chord = 1.0 + 0.5 * std::abs(u(rng));
-    s.flow.R = R_over_l * s.flow.chord;
-    s.flow.u_inf = 10.0 + 10.0 * std::abs(u(rng));
-    s.flow.beta = 0.2 * u(rng);
-    s.flow.rho = 1.1 + 0.2 * std::abs(u(rng));
-    s.flow.Gamma_b0 = 0.5 * u(rng);
-    s.kin.H = cplx(u(rng), 0.3 * u(rng));
-    s.kin.H_dot = cplx(2.0 * u(rng), 3.0 * u(rng));
-    s.kin.H_ddot = cplx(10.0 * u(rng), 10.0 * u(rng));
-    s.kin.alpha = 0.4 * u(rng);
-    s.kin.alpha_dot = 3.0 * u(rng);
-    s.kin.alpha_ddot = 20.0 * u(rng);
+    wakesweep::test::random_plate(rng, R_over_l, s.flow, s.kin);
     const ConformalMap map = s.kin.map(s.flow);
     const int n = 12;
     for (int j = 0; j < n; ++j) {
