@@ -124,18 +124,25 @@ std::vector<Column> columns(const Study& s,
     return out;
 }
 
-std::vector<Column> flutter_columns(const FlutterIndex& f) {
-    const Study& s = *f.points;
-    std::vector<Column> out;
-    Column point = integer_column("point", "1", "boundary point: the case of the sweep searched");
-    Column id = text_column("id", "id of the point's base case (its flow.u_inf is searched)");
-    for (std::size_t p = 0; p < s.cases.size(); ++p) {
-        point.integers.push_back(static_cast<std::int64_t>(s.cases[p].index));
-        id.texts.push_back(s.cases[p].id);
+// The columns that name a sweep point: its case index, its id and the swept keys.
+void point_columns(const Study& s, const char* point_description, const char* id_description,
+                   std::vector<Column>& out) {
+    Column point = integer_column("point", "1", point_description);
+    Column id = text_column("id", id_description);
+    for (const auto& c : s.cases) {
+        point.integers.push_back(static_cast<std::int64_t>(c.index));
+        id.texts.push_back(c.id);
     }
     out.push_back(std::move(point));
     out.push_back(std::move(id));
     swept_columns(s, out);
+}
+
+std::vector<Column> flutter_columns(const FlutterIndex& f) {
+    const Study& s = *f.points;
+    std::vector<Column> out;
+    point_columns(s, "boundary point: the case of the sweep searched",
+                  "id of the point's base case (its flow.u_inf is searched)", out);
     Column status = text_column(
         "status", "found | stable_in_range | unstable_at_min | unconverged | failed | searching");
     Column kind = text_column("kind", "onset: flutter | divergence | unknown | none");
@@ -384,8 +391,8 @@ std::vector<Column> map_columns(const BifurcationIndex& m, const MapShape& shape
 std::vector<Column> map_point_columns(const BifurcationIndex& m) {
     const Study& s = *m.points;
     std::vector<Column> out;
-    Column point = integer_column("point", "1", "point of the sweep: its case's index");
-    Column id = text_column("id", "id of the point's case (without the continuation)");
+    point_columns(s, "point of the sweep: its case's index",
+                  "id of the point's case (without the continuation)", out);
     Column lf = real_column("linear_flutter_speed_p", "m/s",
                             "flutter speed of the point's section, exact p method (at the "
                             "first parameter value)");
@@ -394,16 +401,11 @@ std::vector<Column> map_point_columns(const BifurcationIndex& m) {
     Column ld = real_column("linear_divergence_speed", "m/s",
                             "static divergence speed of the point's section (linear theory)");
     for (std::size_t p = 0; p < s.cases.size(); ++p) {
-        point.integers.push_back(static_cast<std::int64_t>(s.cases[p].index));
-        id.texts.push_back(s.cases[p].id);
         const model::LinearReference& lin = m.linear[p].front();
         lf.reals.push_back(lin.flutter_speed_p);
         lfk.reals.push_back(lin.flutter_speed_pk);
         ld.reals.push_back(lin.divergence_speed);
     }
-    out.push_back(std::move(point));
-    out.push_back(std::move(id));
-    swept_columns(s, out);
     out.push_back(std::move(lf));
     out.push_back(std::move(lfk));
     out.push_back(std::move(ld));
