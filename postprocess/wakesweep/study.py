@@ -33,6 +33,15 @@ def _study_dir(path: PathLike) -> Path:
     return path
 
 
+def _column_meta(obj, name, units, long_names):
+    """Record a dataset's units and long_name attributes (where it has them) under `name`."""
+    attrs = _h5.attrs_of(obj)
+    if "units" in attrs:
+        units[name] = str(attrs["units"])
+    if "long_name" in attrs:
+        long_names[name] = str(attrs["long_name"])
+
+
 def _group_frame(grp, dim: str) -> pd.DataFrame:
     """The 1-D variables of an h5py group that lie on dimension ``dim``, as columns in
     creation order (variables of another dimension and netCDF dimension datasets skipped)."""
@@ -49,11 +58,7 @@ def _group_frame(grp, dim: str) -> pd.DataFrame:
         elif len(values) != length:
             continue  # not on this dimension after all
         columns[name] = values
-        attrs = _h5.attrs_of(obj)
-        if "units" in attrs:
-            units[name] = str(attrs["units"])
-        if "long_name" in attrs:
-            long_names[name] = str(attrs["long_name"])
+        _column_meta(obj, name, units, long_names)
     df = pd.DataFrame(columns)
     df.attrs.update(_h5.attrs_of(grp))
     df.attrs["units"] = units
@@ -193,11 +198,7 @@ def load_bifurcation(directory: PathLike) -> pd.DataFrame | None:
             if flat.dtype.kind in "SO":
                 flat = np.array([_h5.decode(v) for v in flat.tolist()], dtype=object)
             columns[name] = flat
-            attrs = _h5.attrs_of(obj)
-            if "units" in attrs:
-                units[name] = str(attrs["units"])
-            if "long_name" in attrs:
-                long_names[name] = str(attrs["long_name"])
+            _column_meta(obj, name, units, long_names)
         attrs = _h5.attrs_of(grp)
     n_p, n_b, n_s = shape if shape is not None else (len(points), len(directions), 0)
     rows = pd.DataFrame({
