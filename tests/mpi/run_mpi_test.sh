@@ -24,6 +24,27 @@ rm -rf "$work"
 mkdir -p "$work"
 fail() { echo "FAILED: $*" >&2; exit 1; }
 
+# An adaptive study (flutter search, bifurcation map) under `mpirun -np NP` against a -j 1 run:
+# the cases and TABLE must be equal, the log must say FOUND (if given), and a second mpirun
+# must find every case done (no case file rewritten) and give the same TABLE.
+adaptive_under_mpi() {
+    local astudy=$1 np=$2 table=$3 found=${4:-}
+    local out="$work/np$np"
+    "$wakesweep" run "$astudy" -o "$work/j1" -j 1 > "$work/j1.log" 2>&1 || fail "-j 1 run (see $work/j1.log)"
+    $mpi -np "$np" "$wakesweep" run "$astudy" -o "$out" -j 1 > "$out.log" 2>&1 \
+        || fail "mpirun -np $np (see $out.log)"
+    grep -q "with $np ranks" "$out.log" || fail "the run did not use $np ranks"
+    if [ -n "$found" ]; then grep -q "$found" "$out.log" || fail "not found under MPI: $found"; fi
+    "$compare" "$work/j1" "$out" || fail "np $np cases differ from -j 1"
+    cmp "$work/j1/$table" "$out/$table" || fail "$table differs from -j 1"
+    local before
+    before=$(ls -i "$out/cases" | sort)
+    $mpi -np "$np" "$wakesweep" run "$astudy" -o "$out" -j 1 > "$out-again.log" 2>&1 \
+        || fail "second mpirun"
+    [ "$(ls -i "$out/cases" | sort)" = "$before" ] || fail "the second mpirun re-ran cases"
+    cmp "$work/j1/$table" "$out/$table" || fail "the resumed $table differs"
+}
+
 case $mode in
 identical)
     "$wakesweep" run "$study" -o "$work/j1" -j 1 > "$work/j1.log" 2>&1 || fail "-j 1 run (see $work/j1.log)"
@@ -89,35 +110,11 @@ sigterm)
     ;;
 flutter)
     fstudy="$(dirname "$study")/../engine/data/flutter_flat.yaml"
-    "$wakesweep" run "$fstudy" -o "$work/j1" -j 1 > "$work/j1.log" 2>&1 || fail "-j 1 run (see $work/j1.log)"
-    $mpi -np 3 "$wakesweep" run "$fstudy" -o "$work/np3" -j 1 > "$work/np3.log" 2>&1 \
-        || fail "mpirun -np 3 (see $work/np3.log)"
-    grep -q "with 3 ranks" "$work/np3.log" || fail "the run did not use 3 ranks"
-    grep -q "2 of 2 boundary points found" "$work/np3.log" || fail "boundary not found under MPI"
-    "$compare" "$work/j1" "$work/np3" || fail "np 3 cases differ from -j 1"
-    cmp "$work/j1/flutter.csv" "$work/np3/flutter.csv" || fail "the boundary differs from -j 1"
-    before=$(ls -i "$work/np3/cases" | sort)
-    $mpi -np 3 "$wakesweep" run "$fstudy" -o "$work/np3" -j 1 > "$work/np3-again.log" 2>&1 \
-        || fail "second mpirun"
-    [ "$(ls -i "$work/np3/cases" | sort)" = "$before" ] || fail "the second mpirun re-ran cases"
-    cmp "$work/j1/flutter.csv" "$work/np3/flutter.csv" || fail "the resumed boundary differs"
+    adaptive_under_mpi "$fstudy" 3 flutter.csv "2 of 2 boundary points found"
     ;;
 bifurcation)
     bstudy="$(dirname "$study")/../engine/data/bifurcation_flat.yaml"
-    "$wakesweep" run "$bstudy" -o "$work/j1" -j 1 > "$work/j1.log" 2>&1 || fail "-j 1 run (see $work/j1.log)"
-    $mpi -np 2 "$wakesweep" run "$bstudy" -o "$work/np2" -j 1 > "$work/np2.log" 2>&1 \
-        || fail "mpirun -np 2 (see $work/np2.log)"
-    grep -q "with 2 ranks" "$work/np2.log" || fail "the run did not use 2 ranks"
-    "$compare" "$work/j1" "$work/np2" || fail "np 2 cases differ from -j 1"
-    cmp "$work/j1/bifurcation.csv" "$work/np2/bifurcation.csv" || fail "the map differs from -j 1"
-    before=$(ls -i "$work/np2/cases" | sort)
-    $mpi -np 2 "$wakesweep" run "$bstudy" -o "$work/np2" -j 1 > "$work/np2-again.log" 2>&1 \
-        || fail "second mpirun"
-    [ "$(ls -i "$work/np2/cases" | sort)" = "$before" ] || fail "the second mpirun re-ran cases"
-    cmp "$work/j1/bifurcation.csv" "$work/np2/bifurcation.csv" || fail "the resumed map differs"
-    ;;
-*)
-    fail "unknown mode $mode"
+    adaptive_under_mpi "$bstudy" 2 bifurcation.csv
     ;;
 esac
 echo "ok ($mode)"
