@@ -137,8 +137,9 @@ WakeEvaluator::WakeEvaluator(std::size_t capacity) {
 }
 
 void WakeEvaluator::reserve(std::size_t cap) {
-    for (auto* v : {&m_zr, &m_zi, &m_img_r, &m_img_i, &m_kr, &m_ki, &m_tr, &m_ti, &m_ux, &m_uz,
-                    &m_lx, &m_lz, &m_zdr, &m_zdi})
+    for (auto* v :
+         {&m_zr, &m_zi, &m_img_r, &m_img_i, &m_kr,  &m_ki,  &m_tr,  &m_ti,  &m_ux,  &m_uz,
+          &m_lx, &m_lz, &m_zdr,   &m_zdi,   &m_izr, &m_izi, &m_imr, &m_imi, &m_ipr, &m_ipi})
         if (v->size() < cap) v->resize(cap);
     for (auto* v : {&m_src_r, &m_src_i, &m_src_g})
         if (v->size() < 2 * cap) v->resize(2 * cap);
@@ -150,28 +151,77 @@ double WakeEvaluator::locate(const FlowParams& flow, const PlateKinematics& kin,
     const std::size_t n = in.n, nm = in.n_moving;
     reserve(n); // no-op once sized to the case's final vortex count
     m_n = n;
-    const double R = flow.R;
-    const ConformalMap map = kin.map(flow);
-    double W = 0.0;
-    for (std::size_t j = 0; j < n; ++j) {
-        const cplx z = j < nm ? map.to_circle(cplx(in.x[j], in.z[j])) : in.fixed_zeta[j - nm];
-        const cplx img = R * R / std::conj(z);
-        m_zr[j] = z.real(), m_zi[j] = z.imag();
-        m_img_r[j] = img.real(), m_img_i[j] = img.imag();
-        if (j < kutta_count) W += in.gamma[j] * kutta_kappa(z, R);
+    const double R = flow.R, R2 = R * R;
+    // The inverse map (ConformalMap::to_circle, Eq. 11) with its constants out of the loop:
+    // X = 2 chi (x - H) / l, zeta = R (X +- sqrt(X^2 - 1)), the root with |zeta| >= R.
+    const cplx s_map = (2.0 / flow.chord) * std::polar(1.0, kin.alpha);
+    const double sr = s_map.real(), si = s_map.imag(), Hr = kin.H.real(), Hi = kin.H.imag();
+    double* __restrict zr = m_zr.data();
+    double* __restrict zi = m_zi.data();
+    // Real arithmetic and selects only, so that the loops vectorise.
+#pragma omp simd
+    for (std::size_t j = 0; j < nm; ++j) {
+        const double dx = in.x[j] - Hr, dz = in.z[j] - Hi;
+        const double Xr = sr * dx - si * dz, Xi = sr * dz + si * dx;
+        // s = sqrt(X^2 - 1), the principal root (std::sqrt's branch) by the cancellation-free
+        // half-angle formulas: t = sqrt((|w| + |Re w|) / 2), then (t, Im w / 2t) for
+        // Re w >= 0, else (|Im w| / 2t, t sign(Im w)); no scaling needed at these |w|.
+        const double a = Xr * Xr - Xi * Xi - 1.0, b = 2.0 * Xr * Xi;
+        const double t = std::sqrt(0.5 * (std::sqrt(a * a + b * b) + std::abs(a)));
+        const double h = t > 0.0 ? 0.5 / t : 0.0;
+        const double s_r = a >= 0.0 ? t : std::abs(b) * h;
+        const double s_i = a >= 0.0 ? b * h : std::copysign(t, b);
+        // the root with |zeta| >= R: X + s when Re(conj(X) s) >= 0
+        const bool plus = Xr * s_r + Xi * s_i >= 0.0;
+        zr[j] = R * (plus ? Xr + s_r : Xr - s_r);
+        zi[j] = R * (plus ? Xi + s_i : Xi - s_i);
     }
+    for (std::size_t j = nm; j < n; ++j)
+        zr[j] = in.fixed_zeta[j - nm].real(), zi[j] = in.fixed_zeta[j - nm].imag();
+    double* __restrict izr = m_izr.data();
+    double* __restrict izi = m_izi.data();
+    double* __restrict imr = m_imr.data();
+    double* __restrict imi = m_imi.data();
+    double* __restrict ipr = m_ipr.data();
+    double* __restrict ipi = m_ipi.data();
+    double* __restrict gr = m_img_r.data();
+    double* __restrict gi = m_img_i.data();
+#pragma omp simd
+    for (std::size_t j = 0; j < n; ++j) {
+        // 1/w = conj(w) / |w|^2: |w| is far from the limits of double here.
+        const double a = zr[j], b = zi[j];
+        const double q0 = 1.0 / (a * a + b * b);
+        const double q1 = 1.0 / ((a - R) * (a - R) + b * b);
+        const double q2 = 1.0 / ((a + R) * (a + R) + b * b);
+        izr[j] = a * q0, izi[j] = -b * q0;
+        imr[j] = (a - R) * q1, imi[j] = -b * q1;
+        ipr[j] = (a + R) * q2, ipi[j] = -b * q2;
+        gr[j] = R2 * a * q0, gi[j] = R2 * b * q0; // R^2 / conj(zeta)
+    }
+    // kutta_kappa: (R^2 - |zeta|^2) / |R - zeta|^2
+    double W = 0.0;
+    for (std::size_t j = 0; j < kutta_count; ++j)
+        W += in.gamma[j] * (R2 - (zr[j] * zr[j] + zi[j] * zi[j])) *
+             (imr[j] * imr[j] + imi[j] * imi[j]);
     return W;
+}
+
+double WakeEvaluator::kutta_rate_sum(const double* gamma, std::size_t count) const {
+    // kutta_kappa_rate: 2 Re(R zeta_dot / (R - zeta)^2), (R - zeta)^-2 = (1 / (zeta - R))^2.
+    double s = 0.0;
+    for (std::size_t j = 0; j < count; ++j) {
+        const cplx im(m_imr[j], m_imi[j]);
+        s += gamma[j] * 2.0 * std::real(m_flow_R * cplx(m_zdr[j], m_zdi[j]) * (im * im));
+    }
+    return s;
 }
 
 void WakeEvaluator::finish(const FlowParams& flow, const PlateKinematics& kin, const Input& in) {
     const std::size_t n = in.n, nm = in.n_moving;
     m_gamma = in.gamma;
-    const double R = flow.R;
+    const double R = flow.R, R2 = R * R, l = flow.chord;
+    m_flow_R = R;
     const ConformalMap map = kin.map(flow);
-    for (std::size_t j = 0; j < n; ++j) {
-        m_src_r[j] = m_zr[j], m_src_i[j] = m_zi[j], m_src_g[j] = in.gamma[j];
-        m_src_r[n + j] = m_img_r[j], m_src_i[n + j] = m_img_i[j], m_src_g[n + j] = -in.gamma[j];
-    }
     // Local velocities at every vortex (held ones too: the loads need them).
     const std::size_t t0 = in.local_velocities ? 0 : nm; // first target of the velocity sum
     const PointsView vortices{m_zr.data(), m_zi.data(), n};
@@ -190,6 +240,11 @@ void WakeEvaluator::finish(const FlowParams& flow, const PlateKinematics& kin, c
         wake_sums(vortices, in.gamma, R, m_kr.data(), m_ki.data(), m_tr.data(), m_ti.data(),
                   kernel.threads, &m_wake_ws);
     } else {
+        for (std::size_t j = 0; j < n; ++j) {
+            m_src_r[j] = m_zr[j], m_src_i[j] = m_zi[j], m_src_g[j] = in.gamma[j];
+            m_src_r[n + j] = m_img_r[j], m_src_i[n + j] = m_img_i[j];
+            m_src_g[n + j] = -in.gamma[j];
+        }
         vortex_sum(targets, sources, m_src_g.data(), m_kr.data() + t0, m_ki.data() + t0, kernel);
         vortex_sum(images, vortices, in.gamma, m_tr.data(), m_ti.data(), kernel);
     }
@@ -197,12 +252,33 @@ void WakeEvaluator::finish(const FlowParams& flow, const PlateKinematics& kin, c
     if (t0 > 0)
         for (std::size_t j = 0; j < t0; ++j) m_lx[j] = u_free.real(), m_lz[j] = u_free.imag();
 
-    for (std::size_t j = t0; j < n; ++j) {
+    // The per-vortex quotients from the three stored inverses (locate), the map's constants
+    // out of the loop:
+    //   dw_body(zeta) = conj(v_inf) - A iz^2 - 2 B iz^3 + G0 / (2 pi i) iz,
+    //   x''/x' = 2 R^2 iz / ((zeta - R)(zeta + R)),
+    //   1 / x'(zeta) = (R / c) zeta^2 / ((zeta - R)(zeta + R)),   1 / c = 4 chi / l.
+    const cplx v_inf = (l * flow.u_inf / (4.0 * R)) * std::polar(1.0, kin.alpha + flow.beta);
+    const cplx cv = std::conj(v_inf);
+    const cplx A = R2 * v_inf - k_i * (l * R * kin.V_n() / 2.0);
+    const cplx B2 = 2.0 * k_i * (kin.alpha_dot * R2 * l * l / 16.0);
+    const cplx inv_2pi_i = 1.0 / k_2pi_i;
+    const cplx G0 = flow.Gamma_b0 * inv_2pi_i;
+    const cplx routh_f = R2 * inv_2pi_i; // Gamma / (4 pi i) * 2 R^2
+    const cplx c_map = map.c();
+    const cplx R_over_c = R * (4.0 / l) * std::polar(1.0, kin.alpha);
+    auto inv_dx = [&](std::size_t j) {
         const cplx z(m_zr[j], m_zi[j]);
+        return R_over_c * (z * z) * (cplx(m_imr[j], m_imi[j]) * cplx(m_ipr[j], m_ipi[j]));
+    };
+    for (std::size_t j = t0; j < n; ++j) {
+        const cplx iz(m_izr[j], m_izi[j]), iz2 = iz * iz;
+        const cplx q = cplx(m_imr[j], m_imi[j]) * cplx(m_ipr[j], m_ipi[j]);
         // Local velocity less the vortex's own singular part, with the Routh correction.
-        const cplx w_tilde = dw_body(flow, kin, z) + cplx(m_kr[j], m_ki[j]) / k_2pi_i;
-        const cplx routh = in.gamma[j] / (2.0 * k_2pi_i) * ConformalMap::d2x_over_dx(z, R);
-        const cplx u = std::conj((w_tilde - routh) / map.dx_dzeta(z));
+        const cplx w_tilde =
+            cv - A * iz2 - B2 * (iz2 * iz) + G0 * iz + cplx(m_kr[j], m_ki[j]) * inv_2pi_i;
+        const cplx routh = (in.gamma[j] * routh_f) * (iz * q);
+        const cplx z(m_zr[j], m_zi[j]);
+        const cplx u = std::conj((w_tilde - routh) * (R_over_c * (z * z) * q));
         m_lx[j] = u.real(), m_lz[j] = u.imag();
     }
     if (in.vortex_core > 0.0) core_correction(in, t0);
@@ -213,52 +289,60 @@ void WakeEvaluator::finish(const FlowParams& flow, const PlateKinematics& kin, c
             const cplx ug = in.gust->velocity(xp, in.time);
             m_lx[j] += ug.real(), m_lz[j] += ug.imag();
         }
+    // point_velocity(zeta) = H_dot - i alpha_dot c (zeta / R + R iz); zeta_rate = (x_dot -
+    // point_velocity) / x'(zeta).
+    const cplx rot = -k_i * kin.alpha_dot * c_map;
     for (std::size_t j = 0; j < n; ++j) {
-        const cplx z(m_zr[j], m_zi[j]);
-        cplx xd;
+        const cplx z(m_zr[j], m_zi[j]), iz(m_izr[j], m_izi[j]);
+        const cplx pv = kin.H_dot + rot * (z / R + R * iz);
         if (j < nm) {
-            xd = in.flat_wake ? u_free : cplx(m_lx[j], m_lz[j]);
+            const cplx xd = in.flat_wake ? u_free : cplx(m_lx[j], m_lz[j]);
+            m_ux[j] = xd.real(), m_uz[j] = xd.imag();
+            const cplx zd = (xd - pv) * inv_dx(j);
+            m_zdr[j] = zd.real(), m_zdi[j] = zd.imag();
         } else {
-            xd = map.point_velocity(z, kin.H_dot, kin.alpha_dot);
+            m_ux[j] = pv.real(), m_uz[j] = pv.imag();
+            m_zdr[j] = 0.0, m_zdi[j] = 0.0;
         }
-        m_ux[j] = xd.real(), m_uz[j] = xd.imag();
-        const cplx zd = j < nm ? map.zeta_rate(z, xd, kin.H_dot, kin.alpha_dot) : cplx(0, 0);
-        m_zdr[j] = zd.real(), m_zdi[j] = zd.imag();
     }
 
-    // Coefficients of Eq. 23, O(N) given the image sums T_j = sum_k G_k / (z_k - R^2/conj z_j).
+    // Coefficients of Eq. 23, O(N) given the image sums T_j = sum_k G_k / (z_k - R^2/conj z_j),
+    // with 1 / conj(zeta +- R) = conj(1 / (zeta +- R)) and, for the image R^2 / conj(zeta),
+    // 1 / (+-R - R^2 / conj zeta) = +-(conj zeta / R) conj(1 / (zeta -+ R)).
     WakeCoefficients c;
     double gsum = 0;
     cplx te(0, 0), le(0, 0);
-    const cplx Rc(R, 0.0);
     for (std::size_t j = 0; j < n; ++j) {
         const double g = in.gamma[j];
-        const cplx z(m_zr[j], m_zi[j]), zd(m_zdr[j], m_zdi[j]), img(m_img_r[j], m_img_i[j]);
-        const cplx zc = std::conj(z), iz = 1.0 / z, iz2 = iz * iz;
+        const cplx z(m_zr[j], m_zi[j]), zd(m_zdr[j], m_zdi[j]);
+        const cplx iz(m_izr[j], m_izi[j]), im(m_imr[j], m_imi[j]), ip(m_ipr[j], m_ipi[j]);
+        const cplx zc = std::conj(z), iz2 = iz * iz;
         gsum += g;
         c.a1 += g * iz;
         c.a2 += g * iz2;
         c.a1_dot -= g * zd * iz2;
         c.a2_dot -= g * zd * iz2 * iz;
-        c.b_minus += g / (z + Rc);
-        c.b_plus += g / (z - Rc);
+        c.b_minus += g * ip;
+        c.b_plus += g * im;
         const cplx T = -cplx(m_tr[j], m_ti[j]);
-        c.c_minus += g / (zc + Rc) * T;
-        c.c_plus += g / (zc - Rc) * T;
-        c.d += g / zc * T;
-        te += g * (1.0 / (Rc - z) - 1.0 / (Rc - img));
-        le += g * (1.0 / (-Rc - z) - 1.0 / (-Rc - img));
+        c.c_minus += g * std::conj(ip) * T;
+        c.c_plus += g * std::conj(im) * T;
+        c.d += g * std::conj(iz) * T;
+        const cplx zc_R = zc / R;
+        te -= g * (im + zc_R * std::conj(im));
+        le -= g * (ip - zc_R * std::conj(ip));
     }
     c.a1 *= R;
-    c.a2 *= R * R;
+    c.a2 *= R2;
     c.a1_dot *= R;
-    c.a2_dot *= 2.0 * R * R;
+    c.a2_dot *= 2.0 * R2;
     c.b_minus *= R;
     c.b_plus *= R;
-    c.c_minus *= 2.0 * R * R;
-    c.c_plus *= 2.0 * R * R;
-    c.d *= 2.0 * R * R;
+    c.c_minus *= 2.0 * R2;
+    c.c_plus *= 2.0 * R2;
+    c.d *= 2.0 * R2;
     c.Gamma_b = flow.Gamma_b0 - gsum;
+    const cplx Rc(R, 0.0);
     c.dw_te = dw_body(flow, kin, Rc) + te / k_2pi_i;
     c.dw_le = dw_body(flow, kin, -Rc) + le / k_2pi_i;
     m_coef = c;

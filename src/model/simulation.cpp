@@ -269,10 +269,7 @@ StageResult Simulation::evaluate(double t, const SectionState& s, double* x, dou
         });
     c.Gamma_n = r.Gamma_n;
     // Rate of the Kutta sum over the convected vortices (independent of accelerations).
-    if (m_stage_kutta)
-        for (std::size_t j = 0; j < nf; ++j)
-            c.kappa_rate_sum +=
-                m_g[j] * kutta_kappa_rate(m_eval.zeta(j), m_eval.zeta_rate(j), m_flow.R);
+    if (m_stage_kutta) c.kappa_rate_sum = m_eval.kutta_rate_sum(m_g.data(), nf);
 
     if (m_aeroelastic) solve_accelerations(c, s, kin);
     r.kin = kin;

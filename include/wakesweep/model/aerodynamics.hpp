@@ -192,6 +192,9 @@ class WakeEvaluator {
     cplx local_velocity(std::size_t j) const { return {m_lx[j], m_lz[j]}; }
     cplx physical(std::size_t j, const ConformalMap& map) const { return map.to_physical(zeta(j)); }
     cplx zeta_rate(std::size_t j) const { return {m_zdr[j], m_zdi[j]}; }
+    // sum_j Gamma_j d kappa(zeta_j)/dt over the first `count` vortices (kutta_kappa_rate, from
+    // the stored 1 / (zeta - R): no division).
+    double kutta_rate_sum(const double* gamma, std::size_t count) const;
     VortexArrays arrays(const double* gamma, bool with_local) const;
     // The velocity of the free fluid at arbitrary circle-plane points (no vortex excluded).
     cplx conj_velocity_circle(const FlowParams& flow, const PlateKinematics& kin, cplx zeta) const;
@@ -201,13 +204,18 @@ class WakeEvaluator {
     std::vector<double> m_zr, m_zi;                // zeta
     std::vector<double> m_src_r, m_src_i, m_src_g; // sources: vortices then images
     std::vector<double> m_img_r, m_img_i;          // R^2 / conj(zeta)
-    std::vector<double> m_kr, m_ki;                // Cauchy sums at the vortices
-    std::vector<double> m_tr, m_ti;                // Cauchy sums of the vortices at the images
-    std::vector<double> m_ux, m_uz, m_lx, m_lz;    // convection and local velocities
-    std::vector<double> m_zdr, m_zdi;              // zeta rates
+    // 1 / zeta, 1 / (zeta - R), 1 / (zeta + R): the three divisions per vortex from which
+    // locate() and finish() form every other quotient (images, Kutta factor, Routh term,
+    // 1 / x'(zeta), the coefficients of Eq. 23).
+    std::vector<double> m_izr, m_izi, m_imr, m_imi, m_ipr, m_ipi;
+    std::vector<double> m_kr, m_ki;             // Cauchy sums at the vortices
+    std::vector<double> m_tr, m_ti;             // Cauchy sums of the vortices at the images
+    std::vector<double> m_ux, m_uz, m_lx, m_lz; // convection and local velocities
+    std::vector<double> m_zdr, m_zdi;           // zeta rates
     WakeCoefficients m_coef;
     const double* m_gamma = nullptr;
-    FmmWorkspace m_fmm; // buffers of the fmm kernel, reused from call to call
+    double m_flow_R = 0.0; // R of the last finish() (kutta_rate_sum)
+    FmmWorkspace m_fmm;    // buffers of the fmm kernel, reused from call to call
     std::vector<std::pair<std::uint64_t, std::uint32_t>> m_cells; // core correction: cell, vortex
     void core_correction(const Input& in, std::size_t t0);
     WakeSumsWorkspace m_wake_ws; // buffers of wake_sums (the direct kernel of a free wake)
