@@ -24,11 +24,13 @@ foreach(layer model study io cli)
 endforeach()
 
 add_library(wakesweep_model ${WAKESWEEP_MODEL_SOURCES})
-# The per-vortex complex arithmetic of a wake evaluation (conformal map, velocities, about ten
-# complex divisions per vortex) inline, with range reduction but without the C99 NaN/infinity
-# recovery of libgcc's __divdc3 (a call each; 0.3 ms of a 1.8-ms evaluation at N = 3000).
+# The per-vortex complex arithmetic of a wake evaluation (conformal map, velocities) inline,
+# with range reduction but without the C99 NaN/infinity recovery of libgcc's __divdc3 (a call
+# each; 0.3 ms of a 1.8-ms evaluation at N = 3000), sqrt without its errno branch and
+# comparisons free to be if-converted (nothing reads errno or the FP exception flags; both
+# stop the per-vortex loops, e.g. the inverse map's, from vectorising; values are unchanged).
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/model/aerodynamics.cpp
-                            PROPERTIES COMPILE_OPTIONS -fcx-fortran-rules)
+                            PROPERTIES COMPILE_OPTIONS "-fcx-fortran-rules;-fno-math-errno;-fno-trapping-math")
 target_include_directories(wakesweep_model PUBLIC $<BUILD_INTERFACE:${WAKESWEEP_LAYER_ROOT}/model>)
 target_compile_features(wakesweep_model PUBLIC cxx_std_20)
 target_link_libraries(wakesweep_model PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX

@@ -11,6 +11,13 @@ namespace wakesweep::model {
 namespace {
 const cplx k_i(0.0, 1.0);
 const cplx k_2pi_i(0.0, 2.0 * k_pi);
+
+// c = a b on pairs of doubles: GCC vectorises the per-vortex loops written with these but not
+// with std::complex values ("no vectype" for a complex double) or small structs.
+inline void cmul(double ar, double ai, double br, double bi, double& cr, double& ci) {
+    cr = ar * br - ai * bi;
+    ci = ar * bi + ai * br;
+}
 } // namespace
 
 cplx dw_body(const FlowParams& f, const PlateKinematics& k, cplx zeta) {
@@ -168,13 +175,17 @@ double WakeEvaluator::locate(const FlowParams& flow, const PlateKinematics& kin,
         // Re w >= 0, else (|Im w| / 2t, t sign(Im w)); no scaling needed at these |w|.
         const double a = Xr * Xr - Xi * Xi - 1.0, b = 2.0 * Xr * Xi;
         const double t = std::sqrt(0.5 * (std::sqrt(a * a + b * b) + std::abs(a)));
-        const double h = t > 0.0 ? 0.5 / t : 0.0;
-        const double s_r = a >= 0.0 ? t : std::abs(b) * h;
-        const double s_i = a >= 0.0 ? b * h : std::copysign(t, b);
+        const double h = 0.5 / std::max(t, 1e-300); // t = 0 only at X = +-1 (the edges)
+        // every candidate computed, then selected (if-conversion of the loop)
+        const double bh = b * h, abh = std::abs(b) * h, ct = std::copysign(t, b);
+        const bool right = a >= 0.0;
+        const double s_r = right ? t : abh, s_i = right ? bh : ct;
         // the root with |zeta| >= R: X + s when Re(conj(X) s) >= 0
         const bool plus = Xr * s_r + Xi * s_i >= 0.0;
-        zr[j] = R * (plus ? Xr + s_r : Xr - s_r);
-        zi[j] = R * (plus ? Xi + s_i : Xi - s_i);
+        const double pr = R * (Xr + s_r), pi = R * (Xi + s_i);
+        const double mr = R * (Xr - s_r), mi = R * (Xi - s_i);
+        zr[j] = plus ? pr : mr;
+        zi[j] = plus ? pi : mi;
     }
     for (std::size_t j = nm; j < n; ++j)
         zr[j] = in.fixed_zeta[j - nm].real(), zi[j] = in.fixed_zeta[j - nm].imag();
@@ -266,20 +277,40 @@ void WakeEvaluator::finish(const FlowParams& flow, const PlateKinematics& kin, c
     const cplx routh_f = R2 * inv_2pi_i; // Gamma / (4 pi i) * 2 R^2
     const cplx c_map = map.c();
     const cplx R_over_c = R * (4.0 / l) * std::polar(1.0, kin.alpha);
-    auto inv_dx = [&](std::size_t j) {
-        const cplx z(m_zr[j], m_zi[j]);
-        return R_over_c * (z * z) * (cplx(m_imr[j], m_imi[j]) * cplx(m_ipr[j], m_ipi[j]));
-    };
+    // Plain pointers and no lambdas in the loops, so that they vectorise.
+    const double *zr = m_zr.data(), *zi = m_zi.data(), *izr = m_izr.data(), *izi = m_izi.data();
+    const double *imr = m_imr.data(), *imi = m_imi.data(), *ipr = m_ipr.data(), *ipi = m_ipi.data();
+    const double *kr = m_kr.data(), *ki = m_ki.data(), *gam = in.gamma;
+    double* __restrict lx = m_lx.data();
+    double* __restrict lz = m_lz.data();
+    const double cvr = cv.real(), cvi = cv.imag(), Ar = A.real(), Ai = A.imag();
+    const double B2r = B2.real(), B2i = B2.imag(), G0r = G0.real(), G0i = G0.imag();
+    const double i2r = inv_2pi_i.real(), i2i = inv_2pi_i.imag();
+    const double rfr = routh_f.real(), rfi = routh_f.imag();
+    const double Rcr = R_over_c.real(), Rci = R_over_c.imag();
+#pragma omp simd
     for (std::size_t j = t0; j < n; ++j) {
-        const cplx iz(m_izr[j], m_izi[j]), iz2 = iz * iz;
-        const cplx q = cplx(m_imr[j], m_imi[j]) * cplx(m_ipr[j], m_ipi[j]);
+        const double ar = izr[j], ai = izi[j];
+        double a2r, a2i, a3r, a3i, qr, qi, t1r, t1i, t2r, t2i, t3r, t3i, t4r, t4i, t5r, t5i;
+        cmul(ar, ai, ar, ai, a2r, a2i);               // iz^2
+        cmul(a2r, a2i, ar, ai, a3r, a3i);             // iz^3
+        cmul(imr[j], imi[j], ipr[j], ipi[j], qr, qi); // 1 / (zeta^2 - R^2)
+        cmul(Ar, Ai, a2r, a2i, t1r, t1i);             // A iz^2
+        cmul(B2r, B2i, a3r, a3i, t2r, t2i);           // 2 B iz^3
+        cmul(G0r, G0i, ar, ai, t3r, t3i);             // G0 / (2 pi i) iz
+        cmul(kr[j], ki[j], i2r, i2i, t4r, t4i);       // K / (2 pi i)
+        cmul(ar, ai, qr, qi, t5r, t5i);               // iz q
+        double rr, ri;                                // the Routh term
+        cmul(gam[j] * rfr, gam[j] * rfi, t5r, t5i, rr, ri);
         // Local velocity less the vortex's own singular part, with the Routh correction.
-        const cplx w_tilde =
-            cv - A * iz2 - B2 * (iz2 * iz) + G0 * iz + cplx(m_kr[j], m_ki[j]) * inv_2pi_i;
-        const cplx routh = (in.gamma[j] * routh_f) * (iz * q);
-        const cplx z(m_zr[j], m_zi[j]);
-        const cplx u = std::conj((w_tilde - routh) * (R_over_c * (z * z) * q));
-        m_lx[j] = u.real(), m_lz[j] = u.imag();
+        const double wr = cvr - t1r - t2r + t3r + t4r - rr;
+        const double wi = cvi - t1i - t2i + t3i + t4i - ri;
+        double z2r, z2i, dr, di, ur, ui;
+        cmul(zr[j], zi[j], zr[j], zi[j], z2r, z2i);
+        cmul(z2r, z2i, qr, qi, dr, di);
+        cmul(Rcr, Rci, dr, di, dr, di); // 1 / x'(zeta)
+        cmul(wr, wi, dr, di, ur, ui);
+        lx[j] = ur, lz[j] = -ui;
     }
     if (in.vortex_core > 0.0) core_correction(in, t0);
     if (in.gust != nullptr)
@@ -292,46 +323,77 @@ void WakeEvaluator::finish(const FlowParams& flow, const PlateKinematics& kin, c
     // point_velocity(zeta) = H_dot - i alpha_dot c (zeta / R + R iz); zeta_rate = (x_dot -
     // point_velocity) / x'(zeta).
     const cplx rot = -k_i * kin.alpha_dot * c_map;
-    for (std::size_t j = 0; j < n; ++j) {
-        const cplx z(m_zr[j], m_zi[j]), iz(m_izr[j], m_izi[j]);
-        const cplx pv = kin.H_dot + rot * (z / R + R * iz);
-        if (j < nm) {
-            const cplx xd = in.flat_wake ? u_free : cplx(m_lx[j], m_lz[j]);
-            m_ux[j] = xd.real(), m_uz[j] = xd.imag();
-            const cplx zd = (xd - pv) * inv_dx(j);
-            m_zdr[j] = zd.real(), m_zdi[j] = zd.imag();
-        } else {
-            m_ux[j] = pv.real(), m_uz[j] = pv.imag();
-            m_zdr[j] = 0.0, m_zdi[j] = 0.0;
-        }
+    const double inv_R = 1.0 / R;
+    const bool flat = in.flat_wake;
+    const double ufr = u_free.real(), ufi = u_free.imag();
+    const cplx H_dot = kin.H_dot;
+    double* __restrict uxp = m_ux.data();
+    double* __restrict uzp = m_uz.data();
+    double* __restrict zdr = m_zdr.data();
+    double* __restrict zdi = m_zdi.data();
+    const double Hdr = H_dot.real(), Hdi = H_dot.imag(), rotr = rot.real(), roti = rot.imag();
+    // The convection velocity: the free stream for a flat wake, else the local velocity.
+    if (flat) {
+        std::fill_n(uxp, nm, ufr), std::fill_n(uzp, nm, ufi);
+    } else {
+        std::copy_n(lx, nm, uxp), std::copy_n(lz, nm, uzp);
+    }
+#pragma omp simd
+    for (std::size_t j = 0; j < nm; ++j) {
+        const double xr = uxp[j], xi = uzp[j];
+        double pvr, pvi, z2r, z2i, qr, qi, dr, di, zdr_, zdi_;
+        // point_velocity = H_dot + rot (zeta / R + R iz)
+        cmul(rotr, roti, inv_R * zr[j] + R * izr[j], inv_R * zi[j] + R * izi[j], pvr, pvi);
+        pvr += Hdr, pvi += Hdi;
+        cmul(zr[j], zi[j], zr[j], zi[j], z2r, z2i);
+        cmul(imr[j], imi[j], ipr[j], ipi[j], qr, qi);
+        cmul(z2r, z2i, qr, qi, dr, di);
+        cmul(Rcr, Rci, dr, di, dr, di); // 1 / x'(zeta)
+        cmul(xr - pvr, xi - pvi, dr, di, zdr_, zdi_);
+        zdr[j] = zdr_, zdi[j] = zdi_;
+    }
+    for (std::size_t j = nm; j < n; ++j) {
+        const cplx pv = H_dot + rot * (cplx(zr[j], zi[j]) * inv_R + R * cplx(izr[j], izi[j]));
+        uxp[j] = pv.real(), uzp[j] = pv.imag();
+        zdr[j] = 0.0, zdi[j] = 0.0;
     }
 
     // Coefficients of Eq. 23, O(N) given the image sums T_j = sum_k G_k / (z_k - R^2/conj z_j),
     // with 1 / conj(zeta +- R) = conj(1 / (zeta +- R)) and, for the image R^2 / conj(zeta),
     // 1 / (+-R - R^2 / conj zeta) = +-(conj zeta / R) conj(1 / (zeta -+ R)).
-    WakeCoefficients c;
-    double gsum = 0;
-    cplx te(0, 0), le(0, 0);
+    // Real accumulators, so that the loop vectorises (omp simd reduction).
+    double gsum = 0, a1r = 0, a1i = 0, a2r = 0, a2i = 0, a1dr = 0, a1di = 0, a2dr = 0, a2di = 0;
+    double bmr = 0, bmi = 0, bpr = 0, bpi = 0, cmr = 0, cmi = 0, cpr = 0, cpi = 0, dr = 0, di = 0;
+    double ter = 0, tei = 0, ler = 0, lei = 0;
+#pragma omp simd reduction(+ : gsum, a1r, a1i, a2r, a2i, a1dr, a1di, a2dr, a2di, bmr, bmi, bpr,   \
+                               bpi, cmr, cmi, cpr, cpi, dr, di, ter, tei, ler, lei)
     for (std::size_t j = 0; j < n; ++j) {
         const double g = in.gamma[j];
         const cplx z(m_zr[j], m_zi[j]), zd(m_zdr[j], m_zdi[j]);
         const cplx iz(m_izr[j], m_izi[j]), im(m_imr[j], m_imi[j]), ip(m_ipr[j], m_ipi[j]);
-        const cplx zc = std::conj(z), iz2 = iz * iz;
-        gsum += g;
-        c.a1 += g * iz;
-        c.a2 += g * iz2;
-        c.a1_dot -= g * zd * iz2;
-        c.a2_dot -= g * zd * iz2 * iz;
-        c.b_minus += g * ip;
-        c.b_plus += g * im;
+        const cplx iz2 = iz * iz, zd_iz2 = zd * iz2, zd_iz3 = zd_iz2 * iz;
         const cplx T = -cplx(m_tr[j], m_ti[j]);
-        c.c_minus += g * std::conj(ip) * T;
-        c.c_plus += g * std::conj(im) * T;
-        c.d += g * std::conj(iz) * T;
-        const cplx zc_R = zc / R;
-        te -= g * (im + zc_R * std::conj(im));
-        le -= g * (ip - zc_R * std::conj(ip));
+        const cplx cm = std::conj(ip) * T, cp = std::conj(im) * T, dd = std::conj(iz) * T;
+        const cplx zc_R = std::conj(z) * inv_R;
+        const cplx tt = im + zc_R * std::conj(im), ll = ip - zc_R * std::conj(ip);
+        gsum += g;
+        a1r += g * iz.real(), a1i += g * iz.imag();
+        a2r += g * iz2.real(), a2i += g * iz2.imag();
+        a1dr -= g * zd_iz2.real(), a1di -= g * zd_iz2.imag();
+        a2dr -= g * zd_iz3.real(), a2di -= g * zd_iz3.imag();
+        bmr += g * ip.real(), bmi += g * ip.imag();
+        bpr += g * im.real(), bpi += g * im.imag();
+        cmr += g * cm.real(), cmi += g * cm.imag();
+        cpr += g * cp.real(), cpi += g * cp.imag();
+        dr += g * dd.real(), di += g * dd.imag();
+        ter -= g * tt.real(), tei -= g * tt.imag();
+        ler -= g * ll.real(), lei -= g * ll.imag();
     }
+    WakeCoefficients c;
+    c.a1 = {a1r, a1i}, c.a2 = {a2r, a2i}, c.a1_dot = {a1dr, a1di}, c.a2_dot = {a2dr, a2di};
+    c.b_minus = {bmr, bmi}, c.b_plus = {bpr, bpi}, c.c_minus = {cmr, cmi}, c.c_plus = {cpr, cpi};
+    c.d = {dr, di};
+    const cplx te(ter, tei), le(ler, lei);
     c.a1 *= R;
     c.a2 *= R2;
     c.a1_dot *= R;
