@@ -9,7 +9,8 @@
 //                                     last 100 steps
 //   wake_eval/<kind>/<N>/<threads>    one wake evaluation of that wake with N vortices
 //   long_record/<T>s/far_wake_<D>/1   an aeroelastic record of T = 3, 10, 20 s at dt = 2 ms
-//                                     near flutter, full wake (D = 0) or far wake at D chords
+//                                     near flutter, full wake (D = 0) or far wake at D = 5 or
+//                                     10 chords
 //                                     (default solver.far_wake.skip; _skip0: neighbours only)
 // kind = direct, fmm (fmm_tolerance 1e-10) or auto. Counters from the best iteration;
 // step_cpu_seconds is the largest CPU time of the team's threads (see bench_vortex_sums.cpp),
@@ -240,7 +241,7 @@ void bench_long_record(benchmark::State& state, double t_end, double distance,
 }
 
 const int k_registered = [] {
-    for (const double distance : {0.0, 5.0})
+    for (const double distance : {0.0, 5.0, 10.0})
         for (const double t_end : {3.0, 10.0, 20.0}) {
             const std::string name = "long_record/" + std::to_string(static_cast<int>(t_end)) +
                                      "s/far_wake_" + std::to_string(static_cast<int>(distance)) +
