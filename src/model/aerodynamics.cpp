@@ -20,13 +20,24 @@ inline void cmul(double ar, double ai, double br, double bi, double& cr, double&
 }
 } // namespace
 
-cplx dw_body(const FlowParams& f, const PlateKinematics& k, cplx zeta) {
+namespace {
+// dw_body(zeta) = conj(v_inf) - A / zeta^2 - 2 B / zeta^3 + G0 / (2 pi i zeta): its constants,
+// computed once per evaluation (a sincos).
+struct DwBodyTerms {
+    cplx cv, A, B2, G0; // conj(v_inf), A, 2 B, Gamma_b0 / (2 pi i)
+};
+DwBodyTerms dw_body_terms(const FlowParams& f, const PlateKinematics& k) {
     const double l = f.chord, R = f.R;
     const cplx v_inf = (l * f.u_inf / (4.0 * R)) * std::polar(1.0, k.alpha + f.beta);
-    const cplx A = R * R * v_inf - k_i * (l * R * k.V_n() / 2.0);
-    const cplx B = k_i * (k.alpha_dot * R * R * l * l / 16.0);
+    return {std::conj(v_inf), R * R * v_inf - k_i * (l * R * k.V_n() / 2.0),
+            2.0 * k_i * (k.alpha_dot * R * R * l * l / 16.0), f.Gamma_b0 / k_2pi_i};
+}
+} // namespace
+
+cplx dw_body(const FlowParams& f, const PlateKinematics& k, cplx zeta) {
+    const DwBodyTerms t = dw_body_terms(f, k);
     const cplx z2 = zeta * zeta;
-    return std::conj(v_inf) - A / z2 - 2.0 * B / (z2 * zeta) + f.Gamma_b0 / (k_2pi_i * zeta);
+    return t.cv - t.A / z2 - t.B2 / (z2 * zeta) + t.G0 / zeta;
 }
 
 Loads closed_form_loads(const FlowParams& flow, const PlateKinematics& kin,
@@ -228,13 +239,18 @@ double WakeEvaluator::kutta_rate_sum(const double* gamma, std::size_t count) con
 }
 
 void WakeEvaluator::finish(const FlowParams& flow, const PlateKinematics& kin, const Input& in) {
-    const std::size_t n = in.n, nm = in.n_moving;
     m_gamma = in.gamma;
-    const double R = flow.R, R2 = R * R, l = flow.chord;
-    m_flow_R = R;
-    const ConformalMap map = kin.map(flow);
+    m_flow_R = flow.R;
     // Local velocities at every vortex (held ones too: the loads need them).
-    const std::size_t t0 = in.local_velocities ? 0 : nm; // first target of the velocity sum
+    const std::size_t t0 = in.local_velocities ? 0 : in.n_moving; // first velocity target
+    cauchy_sums(flow, in, t0);
+    local_velocities(flow, kin, in, t0);
+    convection_velocities(flow, kin, in);
+    m_coef = wake_coefficients(flow, kin, in);
+}
+
+void WakeEvaluator::cauchy_sums(const FlowParams& flow, const Input& in, std::size_t t0) {
+    const std::size_t n = in.n;
     const PointsView vortices{m_zr.data(), m_zi.data(), n};
     const PointsView targets{m_zr.data() + t0, m_zi.data() + t0, n - t0};
     const PointsView sources{m_src_r.data(), m_src_i.data(), 2 * n};
@@ -248,43 +264,43 @@ void WakeEvaluator::finish(const FlowParams& flow, const PlateKinematics& kin, c
                     (kernel.kind == KernelKind::automatic && !wake_fmm_preferred(n)));
     if (fused) {
         // Both sums in one pass, one division per pair of vortices (wake_sums.hpp).
-        wake_sums(vortices, in.gamma, R, m_kr.data(), m_ki.data(), m_tr.data(), m_ti.data(),
+        wake_sums(vortices, in.gamma, flow.R, m_kr.data(), m_ki.data(), m_tr.data(), m_ti.data(),
                   kernel.threads, &m_wake_ws);
-    } else {
-        for (std::size_t j = 0; j < n; ++j) {
-            m_src_r[j] = m_zr[j], m_src_i[j] = m_zi[j], m_src_g[j] = in.gamma[j];
-            m_src_r[n + j] = m_img_r[j], m_src_i[n + j] = m_img_i[j];
-            m_src_g[n + j] = -in.gamma[j];
-        }
-        vortex_sum(targets, sources, m_src_g.data(), m_kr.data() + t0, m_ki.data() + t0, kernel);
-        vortex_sum(images, vortices, in.gamma, m_tr.data(), m_ti.data(), kernel);
+        return;
     }
-    const cplx u_free = flow.u_inf * std::polar(1.0, flow.beta);
-    if (t0 > 0)
-        for (std::size_t j = 0; j < t0; ++j) m_lx[j] = u_free.real(), m_lz[j] = u_free.imag();
+    for (std::size_t j = 0; j < n; ++j) {
+        m_src_r[j] = m_zr[j], m_src_i[j] = m_zi[j], m_src_g[j] = in.gamma[j];
+        m_src_r[n + j] = m_img_r[j], m_src_i[n + j] = m_img_i[j];
+        m_src_g[n + j] = -in.gamma[j];
+    }
+    vortex_sum(targets, sources, m_src_g.data(), m_kr.data() + t0, m_ki.data() + t0, kernel);
+    vortex_sum(images, vortices, in.gamma, m_tr.data(), m_ti.data(), kernel);
+}
 
-    // The per-vortex quotients from the three stored inverses (locate), the map's constants
-    // out of the loop:
-    //   dw_body(zeta) = conj(v_inf) - A iz^2 - 2 B iz^3 + G0 / (2 pi i) iz,
-    //   x''/x' = 2 R^2 iz / ((zeta - R)(zeta + R)),
-    //   1 / x'(zeta) = (R / c) zeta^2 / ((zeta - R)(zeta + R)),   1 / c = 4 chi / l.
-    const cplx v_inf = (l * flow.u_inf / (4.0 * R)) * std::polar(1.0, kin.alpha + flow.beta);
-    const cplx cv = std::conj(v_inf);
-    const cplx A = R2 * v_inf - k_i * (l * R * kin.V_n() / 2.0);
-    const cplx B2 = 2.0 * k_i * (kin.alpha_dot * R2 * l * l / 16.0);
+// The per-vortex quotients from the three stored inverses (locate), the constants out of the
+// loops:
+//   dw_body(zeta) = conj(v_inf) - A iz^2 - 2 B iz^3 + G0 / (2 pi i) iz,
+//   x''/x' = 2 R^2 iz / ((zeta - R)(zeta + R)),
+//   1 / x'(zeta) = (R / c) zeta^2 / ((zeta - R)(zeta + R)),   1 / c = 4 chi / l.
+// Plain pointers, pairs of doubles (cmul) and no lambdas in the loops, so that they vectorise.
+void WakeEvaluator::local_velocities(const FlowParams& flow, const PlateKinematics& kin,
+                                     const Input& in, std::size_t t0) {
+    const std::size_t n = in.n, nm = in.n_moving;
+    const double R = flow.R, R2 = R * R;
+    const cplx u_free = flow.u_inf * std::polar(1.0, flow.beta);
+    for (std::size_t j = 0; j < t0; ++j) m_lx[j] = u_free.real(), m_lz[j] = u_free.imag();
+    const DwBodyTerms body = dw_body_terms(flow, kin);
     const cplx inv_2pi_i = 1.0 / k_2pi_i;
-    const cplx G0 = flow.Gamma_b0 * inv_2pi_i;
     const cplx routh_f = R2 * inv_2pi_i; // Gamma / (4 pi i) * 2 R^2
-    const cplx c_map = map.c();
-    const cplx R_over_c = R * (4.0 / l) * std::polar(1.0, kin.alpha);
-    // Plain pointers and no lambdas in the loops, so that they vectorise.
+    const cplx R_over_c = R * (4.0 / flow.chord) * std::polar(1.0, kin.alpha);
     const double *zr = m_zr.data(), *zi = m_zi.data(), *izr = m_izr.data(), *izi = m_izi.data();
     const double *imr = m_imr.data(), *imi = m_imi.data(), *ipr = m_ipr.data(), *ipi = m_ipi.data();
     const double *kr = m_kr.data(), *ki = m_ki.data(), *gam = in.gamma;
     double* __restrict lx = m_lx.data();
     double* __restrict lz = m_lz.data();
-    const double cvr = cv.real(), cvi = cv.imag(), Ar = A.real(), Ai = A.imag();
-    const double B2r = B2.real(), B2i = B2.imag(), G0r = G0.real(), G0i = G0.imag();
+    const double cvr = body.cv.real(), cvi = body.cv.imag(), Ar = body.A.real(), Ai = body.A.imag();
+    const double B2r = body.B2.real(), B2i = body.B2.imag();
+    const double G0r = body.G0.real(), G0i = body.G0.imag();
     const double i2r = inv_2pi_i.real(), i2i = inv_2pi_i.imag();
     const double rfr = routh_f.real(), rfi = routh_f.imag();
     const double Rcr = R_over_c.real(), Rci = R_over_c.imag();
@@ -313,38 +329,48 @@ void WakeEvaluator::finish(const FlowParams& flow, const PlateKinematics& kin, c
         lx[j] = ur, lz[j] = -ui;
     }
     if (in.vortex_core > 0.0) core_correction(in, t0);
-    if (in.gust != nullptr)
+    if (in.gust != nullptr) {
+        const ConformalMap map = kin.map(flow);
         for (std::size_t j = t0; j < n; ++j) {
             const cplx xp =
                 j < nm ? cplx(in.x[j], in.z[j]) : map.to_physical(cplx(m_zr[j], m_zi[j]));
             const cplx ug = in.gust->velocity(xp, in.time);
             m_lx[j] += ug.real(), m_lz[j] += ug.imag();
         }
-    // point_velocity(zeta) = H_dot - i alpha_dot c (zeta / R + R iz); zeta_rate = (x_dot -
-    // point_velocity) / x'(zeta).
-    const cplx rot = -k_i * kin.alpha_dot * c_map;
-    const double inv_R = 1.0 / R;
-    const bool flat = in.flat_wake;
-    const double ufr = u_free.real(), ufi = u_free.imag();
-    const cplx H_dot = kin.H_dot;
+    }
+}
+
+// The velocity each vortex moves with (local, the free stream for a flat wake, the plate's for
+// a held one) and its zeta rate:
+//   point_velocity(zeta) = H_dot - i alpha_dot c (zeta / R + R iz),
+//   zeta_dot = (x_dot - point_velocity) / x'(zeta).
+void WakeEvaluator::convection_velocities(const FlowParams& flow, const PlateKinematics& kin,
+                                          const Input& in) {
+    const std::size_t n = in.n, nm = in.n_moving;
+    const double R = flow.R, inv_R = 1.0 / R;
+    const cplx u_free = flow.u_inf * std::polar(1.0, flow.beta);
+    const cplx rot = -k_i * kin.alpha_dot * kin.map(flow).c();
+    const cplx R_over_c = R * (4.0 / flow.chord) * std::polar(1.0, kin.alpha);
+    const double Rcr = R_over_c.real(), Rci = R_over_c.imag();
+    const double Hdr = kin.H_dot.real(), Hdi = kin.H_dot.imag(), rotr = rot.real(),
+                 roti = rot.imag();
+    const double *zr = m_zr.data(), *zi = m_zi.data(), *izr = m_izr.data(), *izi = m_izi.data();
+    const double *imr = m_imr.data(), *imi = m_imi.data(), *ipr = m_ipr.data(), *ipi = m_ipi.data();
     double* __restrict uxp = m_ux.data();
     double* __restrict uzp = m_uz.data();
     double* __restrict zdr = m_zdr.data();
     double* __restrict zdi = m_zdi.data();
-    const double Hdr = H_dot.real(), Hdi = H_dot.imag(), rotr = rot.real(), roti = rot.imag();
-    // The convection velocity: the free stream for a flat wake, else the local velocity.
-    if (flat) {
-        std::fill_n(uxp, nm, ufr), std::fill_n(uzp, nm, ufi);
+    if (in.flat_wake) {
+        std::fill_n(uxp, nm, u_free.real()), std::fill_n(uzp, nm, u_free.imag());
     } else {
-        std::copy_n(lx, nm, uxp), std::copy_n(lz, nm, uzp);
+        std::copy_n(m_lx.data(), nm, uxp), std::copy_n(m_lz.data(), nm, uzp);
     }
 #pragma omp simd
     for (std::size_t j = 0; j < nm; ++j) {
         const double xr = uxp[j], xi = uzp[j];
         double pvr, pvi, z2r, z2i, qr, qi, dr, di, zdr_, zdi_;
-        // point_velocity = H_dot + rot (zeta / R + R iz)
         cmul(rotr, roti, inv_R * zr[j] + R * izr[j], inv_R * zi[j] + R * izi[j], pvr, pvi);
-        pvr += Hdr, pvi += Hdi;
+        pvr += Hdr, pvi += Hdi; // point_velocity
         cmul(zr[j], zi[j], zr[j], zi[j], z2r, z2i);
         cmul(imr[j], imi[j], ipr[j], ipi[j], qr, qi);
         cmul(z2r, z2i, qr, qi, dr, di);
@@ -353,15 +379,21 @@ void WakeEvaluator::finish(const FlowParams& flow, const PlateKinematics& kin, c
         zdr[j] = zdr_, zdi[j] = zdi_;
     }
     for (std::size_t j = nm; j < n; ++j) {
-        const cplx pv = H_dot + rot * (cplx(zr[j], zi[j]) * inv_R + R * cplx(izr[j], izi[j]));
+        const cplx pv = kin.H_dot + rot * (cplx(zr[j], zi[j]) * inv_R + R * cplx(izr[j], izi[j]));
         uxp[j] = pv.real(), uzp[j] = pv.imag();
         zdr[j] = 0.0, zdi[j] = 0.0;
     }
+}
 
-    // Coefficients of Eq. 23, O(N) given the image sums T_j = sum_k G_k / (z_k - R^2/conj z_j),
-    // with 1 / conj(zeta +- R) = conj(1 / (zeta +- R)) and, for the image R^2 / conj(zeta),
-    // 1 / (+-R - R^2 / conj zeta) = +-(conj zeta / R) conj(1 / (zeta -+ R)).
-    // Real accumulators, so that the loop vectorises (omp simd reduction).
+// Coefficients of Eq. 23, O(N) given the image sums T_j = sum_k G_k / (z_k - R^2/conj z_j),
+// with 1 / conj(zeta +- R) = conj(1 / (zeta +- R)) and, for the image R^2 / conj(zeta),
+// 1 / (+-R - R^2 / conj zeta) = +-(conj zeta / R) conj(1 / (zeta -+ R)). Real accumulators, so
+// that the loop vectorises (omp simd reduction).
+WakeCoefficients WakeEvaluator::wake_coefficients(const FlowParams& flow,
+                                                  const PlateKinematics& kin,
+                                                  const Input& in) const {
+    const std::size_t n = in.n;
+    const double R = flow.R, R2 = R * R, inv_R = 1.0 / R;
     double gsum = 0, a1r = 0, a1i = 0, a2r = 0, a2i = 0, a1dr = 0, a1di = 0, a2dr = 0, a2di = 0;
     double bmr = 0, bmi = 0, bpr = 0, bpi = 0, cmr = 0, cmi = 0, cpr = 0, cpi = 0, dr = 0, di = 0;
     double ter = 0, tei = 0, ler = 0, lei = 0;
@@ -390,24 +422,16 @@ void WakeEvaluator::finish(const FlowParams& flow, const PlateKinematics& kin, c
         ler -= g * ll.real(), lei -= g * ll.imag();
     }
     WakeCoefficients c;
-    c.a1 = {a1r, a1i}, c.a2 = {a2r, a2i}, c.a1_dot = {a1dr, a1di}, c.a2_dot = {a2dr, a2di};
-    c.b_minus = {bmr, bmi}, c.b_plus = {bpr, bpi}, c.c_minus = {cmr, cmi}, c.c_plus = {cpr, cpi};
-    c.d = {dr, di};
-    const cplx te(ter, tei), le(ler, lei);
-    c.a1 *= R;
-    c.a2 *= R2;
-    c.a1_dot *= R;
-    c.a2_dot *= 2.0 * R2;
-    c.b_minus *= R;
-    c.b_plus *= R;
-    c.c_minus *= 2.0 * R2;
-    c.c_plus *= 2.0 * R2;
-    c.d *= 2.0 * R2;
+    c.a1 = R * cplx(a1r, a1i), c.a2 = R2 * cplx(a2r, a2i);
+    c.a1_dot = R * cplx(a1dr, a1di), c.a2_dot = 2.0 * R2 * cplx(a2dr, a2di);
+    c.b_minus = R * cplx(bmr, bmi), c.b_plus = R * cplx(bpr, bpi);
+    c.c_minus = 2.0 * R2 * cplx(cmr, cmi), c.c_plus = 2.0 * R2 * cplx(cpr, cpi);
+    c.d = 2.0 * R2 * cplx(dr, di);
     c.Gamma_b = flow.Gamma_b0 - gsum;
     const cplx Rc(R, 0.0);
-    c.dw_te = dw_body(flow, kin, Rc) + te / k_2pi_i;
-    c.dw_le = dw_body(flow, kin, -Rc) + le / k_2pi_i;
-    m_coef = c;
+    c.dw_te = dw_body(flow, kin, Rc) + cplx(ter, tei) / k_2pi_i;
+    c.dw_le = dw_body(flow, kin, -Rc) + cplx(ler, lei) / k_2pi_i;
+    return c;
 }
 
 void WakeEvaluator::core_correction(const Input& in, std::size_t t0) {

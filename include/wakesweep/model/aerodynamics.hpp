@@ -217,6 +217,15 @@ class WakeEvaluator {
     double m_flow_R = 0.0; // R of the last finish() (kutta_rate_sum)
     FmmWorkspace m_fmm;    // buffers of the fmm kernel, reused from call to call
     std::vector<std::pair<std::uint64_t, std::uint32_t>> m_cells; // core correction: cell, vortex
+    // The parts of finish(): the Cauchy sums K and T (t0: first target of K), the local
+    // velocities (Routh-corrected, core, gust), the convection velocities and zeta rates, the
+    // coefficients of Eq. 23.
+    void cauchy_sums(const FlowParams& flow, const Input& in, std::size_t t0);
+    void local_velocities(const FlowParams& flow, const PlateKinematics& kin, const Input& in,
+                          std::size_t t0);
+    void convection_velocities(const FlowParams& flow, const PlateKinematics& kin, const Input& in);
+    WakeCoefficients wake_coefficients(const FlowParams& flow, const PlateKinematics& kin,
+                                       const Input& in) const;
     void core_correction(const Input& in, std::size_t t0);
     WakeSumsWorkspace m_wake_ws; // buffers of wake_sums (the direct kernel of a free wake)
 };
