@@ -390,8 +390,7 @@ HistorySample Simulation::sample(double t, const StageResult& r, const StepLoads
     return h;
 }
 
-CaseOutcome Simulation::run(Observer& observer, const std::atomic<bool>* stop) {
-    CaseOutcome out;
+SectionState Simulation::initial_state() const {
     const auto& ini = m_spec.motion.initial;
     const auto& fr = m_spec.motion.free;
     SectionState s;
@@ -399,12 +398,44 @@ CaseOutcome Simulation::run(Observer& observer, const std::atomic<bool>* stop) {
     s.Hx_dot = fr.x ? ini.Hx_dot : 0.0;
     s.Hz_dot = fr.z ? ini.Hz_dot : 0.0;
     s.alpha_dot = fr.alpha ? ini.alpha_dot_deg * k_deg : 0.0;
+    return s;
+}
+
+std::optional<CaseOutcome> Simulation::stage_failure(double t, const SectionState& s,
+                                                     const StageResult& r1) const {
+    const bool ok = finite(r1.loads.Fn) && finite(r1.loads.M) && finite(r1.kin.alpha) &&
+                    finite(r1.kin.H.real()) && finite(r1.kin.H.imag()) && finite(r1.Gamma_b);
+    if (!ok)
+        return CaseOutcome{m_aeroelastic ? CaseStatus::diverged : CaseStatus::failed,
+                           "state or loads not finite at t = " + fmt_double(t) + " s", 0};
+    if (!m_aeroelastic) return std::nullopt;
+    const double max_alpha = m_spec.solver.divergence.max_alpha_deg * k_deg;
+    const double max_H = m_spec.solver.divergence.max_H;
+    const double da = std::abs(s.alpha - m_alpha_e);
+    const double dH = std::abs(cplx(s.Hx - m_Hx_e, s.Hz - m_Hz_e));
+    if (da <= max_alpha && dH <= max_H) return std::nullopt;
+    return CaseOutcome{CaseStatus::diverged,
+                       (da > max_alpha ? "|alpha - alpha_e| = " + fmt_double(da / k_deg) + " deg"
+                                       : "|H - H_e| = " + fmt_double(dH) + " m") +
+                           " passed the divergence bound at t = " + fmt_double(t) + " s",
+                       0};
+}
+
+void Simulation::amalgamate_far_wake_at(double t, const SectionState& s) {
+    const PlateKinematics k = kinematics(t, s);
+    const cplx te = k.map(m_flow).to_physical(cplx(m_flow.R, 0.0));
+    m_n_free =
+        amalgamate_far_wake(m_x.data(), m_z.data(), m_g.data(), m_n_free, te,
+                            std::polar(1.0, m_flow.beta), m_flow.chord, m_spec.solver.far_wake);
+}
+
+CaseOutcome Simulation::run(Observer& observer, const std::atomic<bool>* stop) {
+    CaseOutcome out;
+    SectionState s = initial_state();
     m_n_free = 0;
     const double dt = m_dt;
     const int hist_every = std::max(1, m_spec.output.history_every);
     const int wake_every = m_spec.output.wake_every;
-    const double max_alpha = m_spec.solver.divergence.max_alpha_deg * k_deg;
-    const double max_H = m_spec.solver.divergence.max_H;
     StepLoads before; // the step that ended at the current time
     // 0, or a restart's step with its state, wake and loads in place (checkpoint.cpp).
     const std::int64_t first_step = resume(s, before);
@@ -427,49 +458,22 @@ CaseOutcome Simulation::run(Observer& observer, const std::atomic<bool>* stop) {
             const std::size_t n = n_all();
             observer.wake(WakeSnapshot{t, {m_x.data(), n}, {m_z.data(), n}, {m_g.data(), n}});
         }
-        const bool ok = finite(r1.loads.Fn) && finite(r1.loads.M) && finite(r1.kin.alpha) &&
-                        finite(r1.kin.H.real()) && finite(r1.kin.H.imag()) && finite(r1.Gamma_b);
-        if (!ok) {
-            out.status = m_aeroelastic ? CaseStatus::diverged : CaseStatus::failed;
-            out.message = "state or loads not finite at t = " + fmt_double(t) + " s";
-            out.steps = step;
+        // A diverged or failed case ends here with its last sample, like a completed one.
+        std::optional<CaseOutcome> failure = stage_failure(t, s, r1);
+        if (failure || last) {
             observer.history(sample(t, r1, before, StepLoads{}));
             save_checkpoint(step, s, before, !m_stage_kutta);
-            return out;
-        }
-        if (m_aeroelastic) {
-            const double da = std::abs(s.alpha - m_alpha_e);
-            const double dH = std::abs(cplx(s.Hx - m_Hx_e, s.Hz - m_Hz_e));
-            if (da > max_alpha || dH > max_H) {
-                out.status = CaseStatus::diverged;
-                out.message =
-                    (da > max_alpha ? "|alpha - alpha_e| = " + fmt_double(da / k_deg) + " deg"
-                                    : "|H - H_e| = " + fmt_double(dH) + " m") +
-                    " passed the divergence bound at t = " + fmt_double(t) + " s";
-                out.steps = step;
-                observer.history(sample(t, r1, before, StepLoads{}));
-                save_checkpoint(step, s, before, !m_stage_kutta);
-                return out;
-            }
-        }
-        if (last) {
-            observer.history(sample(t, r1, before, StepLoads{}));
-            save_checkpoint(step, s, before, !m_stage_kutta);
-            break;
+            if (!failure) break;
+            failure->steps = step;
+            return *failure;
         }
 
         const StepLoads after = rk4_step(t, s, r1);
         if (record) observer.history(sample(t, r1, before, after));
         before = after;
         if (m_stage_kutta) shed(t + dt, s); // release the nascent vortex with its final strength
-        if (m_spec.solver.far_wake.distance > 0.0) {
-            // Far wake (far_wake.hpp): amalgamate the vortices beyond the distance.
-            const PlateKinematics k = kinematics(t + dt, s);
-            const cplx te = k.map(m_flow).to_physical(cplx(m_flow.R, 0.0));
-            m_n_free = amalgamate_far_wake(m_x.data(), m_z.data(), m_g.data(), m_n_free, te,
-                                           std::polar(1.0, m_flow.beta), m_flow.chord,
-                                           m_spec.solver.far_wake);
-        }
+        // Far wake (far_wake.hpp): amalgamate the vortices beyond the distance.
+        if (m_spec.solver.far_wake.distance > 0.0) amalgamate_far_wake_at(t + dt, s);
         out.steps = step + 1;
     }
     out.status = CaseStatus::completed;

@@ -89,6 +89,14 @@ class Simulation {
     HistorySample sample(double t, const StageResult& r, const StepLoads& before,
                          const StepLoads& after) const;
     std::size_t n_all() const { return m_n_free + (m_stage_kutta ? 1 : 0); }
+    // The state the case starts from (motion.initial; rates of held degrees of freedom zero).
+    SectionState initial_state() const;
+    // How the case ends at the stage r1 of time t, if it does: loads or state not finite
+    // (diverged for an aeroelastic case, else failed), or beyond solver.divergence.
+    std::optional<CaseOutcome> stage_failure(double t, const SectionState& s,
+                                             const StageResult& r1) const;
+    // Amalgamates the far wake (far_wake.hpp) behind the trailing edge of the state (t, s).
+    void amalgamate_far_wake_at(double t, const SectionState& s);
     // The first step of run(): 0, or the restart's step with its state, wake and loads put in
     // place (checkpoint.cpp).
     std::int64_t resume(SectionState& s, StepLoads& before);
