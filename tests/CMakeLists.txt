@@ -29,6 +29,12 @@ foreach(isa x86-64-v3 default)
   set_tests_properties(unit/fmm_isa_${isa} PROPERTIES ENVIRONMENT WAKESWEEP_ISA=${isa}
                        LABELS unit)
 endforeach()
+# The wake evaluator's per-vortex loops (aerodynamics.cpp, per ISA like the sums) the same way.
+foreach(isa x86-64-v3 default)
+  add_test(NAME unit/wake_eval_isa_${isa} COMMAND unit_tests "[wake_eval],[loads]")
+  set_tests_properties(unit/wake_eval_isa_${isa} PROPERTIES ENVIRONMENT WAKESWEEP_ISA=${isa}
+                       LABELS unit)
+endforeach()
 wakesweep_suite(validation_tests validation)
 wakesweep_suite(engine_tests engine)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/CMakeLists.txt)

@@ -2,7 +2,10 @@
 
 #include "wakesweep/model/gust.hpp"
 
+#include "kernel_targets.hpp"
+
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 
@@ -14,7 +17,7 @@ const cplx k_2pi_i(0.0, 2.0 * k_pi);
 
 // c = a b on pairs of doubles: GCC vectorises the per-vortex loops written with these but not
 // with std::complex values ("no vectype" for a complex double) or small structs.
-inline void cmul(double ar, double ai, double br, double bi, double& cr, double& ci) {
+WAKESWEEP_INLINE void cmul(double ar, double ai, double br, double bi, double& cr, double& ci) {
     cr = ar * br - ai * bi;
     ci = ar * bi + ai * br;
 }
@@ -150,6 +153,226 @@ Loads nascent_vortex_loads(const FlowParams& flow, const PlateKinematics& kin, c
     return out;
 }
 
+namespace {
+
+// ---- The per-vortex loops of a wake evaluation, compiled per ISA (kernel_targets.hpp) like
+// the vortex sums: each body below is one always-inline function, built for the baseline,
+// x86-64-v3 and x86-64-v4 and run in the build of kernel_isa(). Plain pointers, pairs of
+// doubles (cmul) and selects only, so that the loops vectorise; serial, so every thread count
+// gives the same bits (each ISA its own, at round-off: the reductions' lanes differ). ----
+
+// The inverse map (ConformalMap::to_circle, Eq. 11) of the nm moving vortices, then the three
+// inverses of every vortex and its image.
+struct LocateLoop {
+    const double *x, *z;
+    std::size_t nm, n;
+    double sr, si, Hr, Hi, R; // s = 2 chi / l; H
+    double *zr, *zi, *izr, *izi, *imr, *imi, *ipr, *ipi, *gr, *gi;
+};
+WAKESWEEP_INLINE void locate_body(const LocateLoop& a) {
+    const double sr = a.sr, si = a.si, Hr = a.Hr, Hi = a.Hi, R = a.R, R2 = R * R;
+    const double *x = a.x, *z = a.z;
+    double *zr = a.zr, *zi = a.zi;
+#pragma omp simd
+    for (std::size_t j = 0; j < a.nm; ++j) {
+        // X = 2 chi (x - H) / l, zeta = R (X +- sqrt(X^2 - 1)), the root with |zeta| >= R.
+        const double dx = x[j] - Hr, dz = z[j] - Hi;
+        const double Xr = sr * dx - si * dz, Xi = sr * dz + si * dx;
+        // s = sqrt(X^2 - 1), the principal root (std::sqrt's branch) by the cancellation-free
+        // half-angle formulas: t = sqrt((|w| + |Re w|) / 2), then (t, Im w / 2t) for
+        // Re w >= 0, else (|Im w| / 2t, t sign(Im w)); no scaling needed at these |w|.
+        const double wa = Xr * Xr - Xi * Xi - 1.0, wb = 2.0 * Xr * Xi;
+        const double t = std::sqrt(0.5 * (std::sqrt(wa * wa + wb * wb) + std::abs(wa)));
+        const double h = 0.5 / std::max(t, 1e-300); // t = 0 only at X = +-1 (the edges)
+        // every candidate computed, then selected (if-conversion of the loop)
+        const double bh = wb * h, abh = std::abs(wb) * h, ct = std::copysign(t, wb);
+        const bool right = wa >= 0.0;
+        const double s_r = right ? t : abh, s_i = right ? bh : ct;
+        // the root with |zeta| >= R: X + s when Re(conj(X) s) >= 0
+        const bool plus = Xr * s_r + Xi * s_i >= 0.0;
+        const double pr = R * (Xr + s_r), pi = R * (Xi + s_i);
+        const double mr = R * (Xr - s_r), mi = R * (Xi - s_i);
+        zr[j] = plus ? pr : mr;
+        zi[j] = plus ? pi : mi;
+    }
+    double *izr = a.izr, *izi = a.izi, *imr = a.imr, *imi = a.imi, *ipr = a.ipr, *ipi = a.ipi;
+    double *gr = a.gr, *gi = a.gi;
+#pragma omp simd
+    for (std::size_t j = 0; j < a.n; ++j) {
+        // 1/w = conj(w) / |w|^2: |w| is far from the limits of double here.
+        const double p = zr[j], q = zi[j];
+        const double q0 = 1.0 / (p * p + q * q);
+        const double q1 = 1.0 / ((p - R) * (p - R) + q * q);
+        const double q2 = 1.0 / ((p + R) * (p + R) + q * q);
+        izr[j] = p * q0, izi[j] = -q * q0;
+        imr[j] = (p - R) * q1, imi[j] = -q * q1;
+        ipr[j] = (p + R) * q2, ipi[j] = -q * q2;
+        gr[j] = R2 * p * q0, gi[j] = R2 * q * q0; // R^2 / conj(zeta)
+    }
+}
+
+// The local velocities of the targets [t0, n), less each vortex's own singular part, with the
+// Routh correction (see WakeEvaluator::local_velocities).
+struct VelocityLoop {
+    std::size_t t0, n;
+    const double *zr, *zi, *izr, *izi, *imr, *imi, *ipr, *ipi, *kr, *ki, *gamma;
+    cplx cv, A, B2, G0, inv_2pi_i, routh_f, R_over_c;
+    double *lx, *lz;
+};
+WAKESWEEP_INLINE void velocity_body(const VelocityLoop& a) {
+    const double cvr = a.cv.real(), cvi = a.cv.imag(), Ar = a.A.real(), Ai = a.A.imag();
+    const double B2r = a.B2.real(), B2i = a.B2.imag(), G0r = a.G0.real(), G0i = a.G0.imag();
+    const double i2r = a.inv_2pi_i.real(), i2i = a.inv_2pi_i.imag();
+    const double rfr = a.routh_f.real(), rfi = a.routh_f.imag();
+    const double Rcr = a.R_over_c.real(), Rci = a.R_over_c.imag();
+    const double *zr = a.zr, *zi = a.zi, *izr = a.izr, *izi = a.izi, *imr = a.imr, *imi = a.imi;
+    const double *ipr = a.ipr, *ipi = a.ipi, *kr = a.kr, *ki = a.ki, *gam = a.gamma;
+    double *lx = a.lx, *lz = a.lz;
+#pragma omp simd
+    for (std::size_t j = a.t0; j < a.n; ++j) {
+        const double ar = izr[j], ai = izi[j];
+        double a2r, a2i, a3r, a3i, qr, qi, t1r, t1i, t2r, t2i, t3r, t3i, t4r, t4i, t5r, t5i;
+        cmul(ar, ai, ar, ai, a2r, a2i);               // iz^2
+        cmul(a2r, a2i, ar, ai, a3r, a3i);             // iz^3
+        cmul(imr[j], imi[j], ipr[j], ipi[j], qr, qi); // 1 / (zeta^2 - R^2)
+        cmul(Ar, Ai, a2r, a2i, t1r, t1i);             // A iz^2
+        cmul(B2r, B2i, a3r, a3i, t2r, t2i);           // 2 B iz^3
+        cmul(G0r, G0i, ar, ai, t3r, t3i);             // G0 / (2 pi i) iz
+        cmul(kr[j], ki[j], i2r, i2i, t4r, t4i);       // K / (2 pi i)
+        cmul(ar, ai, qr, qi, t5r, t5i);               // iz q
+        double rr, ri;                                // the Routh term
+        cmul(gam[j] * rfr, gam[j] * rfi, t5r, t5i, rr, ri);
+        const double wr = cvr - t1r - t2r + t3r + t4r - rr;
+        const double wi = cvi - t1i - t2i + t3i + t4i - ri;
+        double z2r, z2i, dr, di, ur, ui;
+        cmul(zr[j], zi[j], zr[j], zi[j], z2r, z2i);
+        cmul(z2r, z2i, qr, qi, dr, di);
+        cmul(Rcr, Rci, dr, di, dr, di); // 1 / x'(zeta)
+        cmul(wr, wi, dr, di, ur, ui);
+        lx[j] = ur, lz[j] = -ui;
+    }
+}
+
+// The zeta rates of the nm moving vortices from their convection velocities (ux, uz):
+// zeta_dot = (x_dot - point_velocity) / x'(zeta), point_velocity = H_dot + rot (zeta/R + R iz).
+struct ConvectionLoop {
+    std::size_t nm;
+    const double *zr, *zi, *izr, *izi, *imr, *imi, *ipr, *ipi, *ux, *uz;
+    double R;
+    cplx H_dot, rot, R_over_c;
+    double *zdr, *zdi;
+};
+WAKESWEEP_INLINE void convection_body(const ConvectionLoop& a) {
+    const double R = a.R, inv_R = 1.0 / R;
+    const double Rcr = a.R_over_c.real(), Rci = a.R_over_c.imag();
+    const double Hdr = a.H_dot.real(), Hdi = a.H_dot.imag();
+    const double rotr = a.rot.real(), roti = a.rot.imag();
+    const double *zr = a.zr, *zi = a.zi, *izr = a.izr, *izi = a.izi, *imr = a.imr, *imi = a.imi;
+    const double *ipr = a.ipr, *ipi = a.ipi, *ux = a.ux, *uz = a.uz;
+    double *zdr = a.zdr, *zdi = a.zdi;
+#pragma omp simd
+    for (std::size_t j = 0; j < a.nm; ++j) {
+        double pvr, pvi, z2r, z2i, qr, qi, dr, di, zdr_, zdi_;
+        cmul(rotr, roti, inv_R * zr[j] + R * izr[j], inv_R * zi[j] + R * izi[j], pvr, pvi);
+        pvr += Hdr, pvi += Hdi; // point_velocity
+        cmul(zr[j], zi[j], zr[j], zi[j], z2r, z2i);
+        cmul(imr[j], imi[j], ipr[j], ipi[j], qr, qi);
+        cmul(z2r, z2i, qr, qi, dr, di);
+        cmul(Rcr, Rci, dr, di, dr, di); // 1 / x'(zeta)
+        cmul(ux[j] - pvr, uz[j] - pvi, dr, di, zdr_, zdi_);
+        zdr[j] = zdr_, zdi[j] = zdi_;
+    }
+}
+
+// The sums of Eq. 23's coefficients (see WakeEvaluator::wake_coefficients), in the order
+// gsum, a1, a2, a1_dot, a2_dot, b_minus, b_plus, c_minus, c_plus, d, te, le (real, imaginary).
+struct CoefficientLoop {
+    std::size_t n;
+    const double *gamma, *zr, *zi, *zdr, *zdi, *izr, *izi, *imr, *imi, *ipr, *ipi, *tr, *ti;
+    double R;
+};
+using CoefficientSums = std::array<double, 23>;
+WAKESWEEP_INLINE CoefficientSums coefficient_body(const CoefficientLoop& a) {
+    const double inv_R = 1.0 / a.R;
+    const double *gam = a.gamma, *zr = a.zr, *zi = a.zi, *zdr = a.zdr, *zdi = a.zdi;
+    const double *izr = a.izr, *izi = a.izi, *imr = a.imr, *imi = a.imi, *ipr = a.ipr, *ipi = a.ipi,
+                 *tr = a.tr, *ti = a.ti;
+    double gsum = 0, a1r = 0, a1i = 0, a2r = 0, a2i = 0, a1dr = 0, a1di = 0, a2dr = 0, a2di = 0;
+    double bmr = 0, bmi = 0, bpr = 0, bpi = 0, cmr = 0, cmi = 0, cpr = 0, cpi = 0, dr = 0, di = 0;
+    double ter = 0, tei = 0, ler = 0, lei = 0;
+#pragma omp simd reduction(+ : gsum, a1r, a1i, a2r, a2i, a1dr, a1di, a2dr, a2di, bmr, bmi, bpr,   \
+                               bpi, cmr, cmi, cpr, cpi, dr, di, ter, tei, ler, lei)
+    for (std::size_t j = 0; j < a.n; ++j) {
+        const double g = gam[j];
+        const double ar = izr[j], ai = izi[j], mr = imr[j], mi = imi[j], pr = ipr[j], pi = ipi[j];
+        const double Tr = -tr[j], Ti = -ti[j];
+        double a2r_, a2i_, d2r, d2i, d3r, d3i, cmr_, cmi_, cpr_, cpi_, ddr, ddi;
+        cmul(ar, ai, ar, ai, a2r_, a2i_);                       // iz^2
+        cmul(zdr[j], zdi[j], a2r_, a2i_, d2r, d2i);             // zeta_dot iz^2
+        cmul(d2r, d2i, ar, ai, d3r, d3i);                       // zeta_dot iz^3
+        cmul(pr, -pi, Tr, Ti, cmr_, cmi_);                      // conj(1 / (zeta + R)) T
+        cmul(mr, -mi, Tr, Ti, cpr_, cpi_);                      // conj(1 / (zeta - R)) T
+        cmul(ar, -ai, Tr, Ti, ddr, ddi);                        // conj(iz) T
+        const double zcr = zr[j] * inv_R, zci = -zi[j] * inv_R; // conj(zeta) / R
+        double tmr, tmi, lmr, lmi;
+        cmul(zcr, zci, mr, -mi, tmr, tmi);
+        cmul(zcr, zci, pr, -pi, lmr, lmi);
+        gsum += g;
+        a1r += g * ar, a1i += g * ai;
+        a2r += g * a2r_, a2i += g * a2i_;
+        a1dr -= g * d2r, a1di -= g * d2i;
+        a2dr -= g * d3r, a2di -= g * d3i;
+        bmr += g * pr, bmi += g * pi;
+        bpr += g * mr, bpi += g * mi;
+        cmr += g * cmr_, cmi += g * cmi_;
+        cpr += g * cpr_, cpi += g * cpi_;
+        dr += g * ddr, di += g * ddi;
+        ter -= g * (mr + tmr), tei -= g * (mi + tmi);
+        ler -= g * (pr - lmr), lei -= g * (pi - lmi);
+    }
+    return {gsum, a1r, a1i, a2r, a2i, a1dr, a1di, a2dr, a2di, bmr, bmi, bpr,
+            bpi,  cmr, cmi, cpr, cpi, dr,   di,   ter,  tei,  ler, lei};
+}
+
+#define WAKESWEEP_AERO_ENTRY(suffix, attr)                                                         \
+    attr void locate_loop_##suffix(const LocateLoop& a) {                                          \
+        locate_body(a);                                                                            \
+    }                                                                                              \
+    attr void velocity_loop_##suffix(const VelocityLoop& a) {                                      \
+        velocity_body(a);                                                                          \
+    }                                                                                              \
+    attr void convection_loop_##suffix(const ConvectionLoop& a) {                                  \
+        convection_body(a);                                                                        \
+    }                                                                                              \
+    attr CoefficientSums coefficient_loop_##suffix(const CoefficientLoop& a) {                     \
+        return coefficient_body(a);                                                                \
+    }
+WAKESWEEP_AERO_ENTRY(v0, )
+WAKESWEEP_AERO_ENTRY(v3, WAKESWEEP_TARGET_V3)
+WAKESWEEP_AERO_ENTRY(v4, WAKESWEEP_TARGET_V4)
+#undef WAKESWEEP_AERO_ENTRY
+
+// The build of kernel_isa() of each loop.
+#define WAKESWEEP_AERO_DISPATCH(name, Args, Result)                                                \
+    Result name(const Args& a) {                                                                   \
+        switch (kernel_isa()) {                                                                    \
+        case KernelIsa::x86_64_v4:                                                                 \
+            return name##_v4(a);                                                                   \
+        case KernelIsa::x86_64_v3:                                                                 \
+            return name##_v3(a);                                                                   \
+        case KernelIsa::baseline:                                                                  \
+            break;                                                                                 \
+        }                                                                                          \
+        return name##_v0(a);                                                                       \
+    }
+WAKESWEEP_AERO_DISPATCH(locate_loop, LocateLoop, void)
+WAKESWEEP_AERO_DISPATCH(velocity_loop, VelocityLoop, void)
+WAKESWEEP_AERO_DISPATCH(convection_loop, ConvectionLoop, void)
+WAKESWEEP_AERO_DISPATCH(coefficient_loop, CoefficientLoop, CoefficientSums)
+#undef WAKESWEEP_AERO_DISPATCH
+
+} // namespace
+
 WakeEvaluator::WakeEvaluator(std::size_t capacity) {
     reserve(capacity);
 }
@@ -170,56 +393,15 @@ double WakeEvaluator::locate(const FlowParams& flow, const PlateKinematics& kin,
     reserve(n); // no-op once sized to the case's final vortex count
     m_n = n;
     const double R = flow.R, R2 = R * R;
-    // The inverse map (ConformalMap::to_circle, Eq. 11) with its constants out of the loop:
-    // X = 2 chi (x - H) / l, zeta = R (X +- sqrt(X^2 - 1)), the root with |zeta| >= R.
-    const cplx s_map = (2.0 / flow.chord) * std::polar(1.0, kin.alpha);
-    const double sr = s_map.real(), si = s_map.imag(), Hr = kin.H.real(), Hi = kin.H.imag();
-    double* __restrict zr = m_zr.data();
-    double* __restrict zi = m_zi.data();
-    // Real arithmetic and selects only, so that the loops vectorise.
-#pragma omp simd
-    for (std::size_t j = 0; j < nm; ++j) {
-        const double dx = in.x[j] - Hr, dz = in.z[j] - Hi;
-        const double Xr = sr * dx - si * dz, Xi = sr * dz + si * dx;
-        // s = sqrt(X^2 - 1), the principal root (std::sqrt's branch) by the cancellation-free
-        // half-angle formulas: t = sqrt((|w| + |Re w|) / 2), then (t, Im w / 2t) for
-        // Re w >= 0, else (|Im w| / 2t, t sign(Im w)); no scaling needed at these |w|.
-        const double a = Xr * Xr - Xi * Xi - 1.0, b = 2.0 * Xr * Xi;
-        const double t = std::sqrt(0.5 * (std::sqrt(a * a + b * b) + std::abs(a)));
-        const double h = 0.5 / std::max(t, 1e-300); // t = 0 only at X = +-1 (the edges)
-        // every candidate computed, then selected (if-conversion of the loop)
-        const double bh = b * h, abh = std::abs(b) * h, ct = std::copysign(t, b);
-        const bool right = a >= 0.0;
-        const double s_r = right ? t : abh, s_i = right ? bh : ct;
-        // the root with |zeta| >= R: X + s when Re(conj(X) s) >= 0
-        const bool plus = Xr * s_r + Xi * s_i >= 0.0;
-        const double pr = R * (Xr + s_r), pi = R * (Xi + s_i);
-        const double mr = R * (Xr - s_r), mi = R * (Xi - s_i);
-        zr[j] = plus ? pr : mr;
-        zi[j] = plus ? pi : mi;
-    }
+    // The held vortices first (the loop maps the moving ones, then inverts all).
     for (std::size_t j = nm; j < n; ++j)
-        zr[j] = in.fixed_zeta[j - nm].real(), zi[j] = in.fixed_zeta[j - nm].imag();
-    double* __restrict izr = m_izr.data();
-    double* __restrict izi = m_izi.data();
-    double* __restrict imr = m_imr.data();
-    double* __restrict imi = m_imi.data();
-    double* __restrict ipr = m_ipr.data();
-    double* __restrict ipi = m_ipi.data();
-    double* __restrict gr = m_img_r.data();
-    double* __restrict gi = m_img_i.data();
-#pragma omp simd
-    for (std::size_t j = 0; j < n; ++j) {
-        // 1/w = conj(w) / |w|^2: |w| is far from the limits of double here.
-        const double a = zr[j], b = zi[j];
-        const double q0 = 1.0 / (a * a + b * b);
-        const double q1 = 1.0 / ((a - R) * (a - R) + b * b);
-        const double q2 = 1.0 / ((a + R) * (a + R) + b * b);
-        izr[j] = a * q0, izi[j] = -b * q0;
-        imr[j] = (a - R) * q1, imi[j] = -b * q1;
-        ipr[j] = (a + R) * q2, ipi[j] = -b * q2;
-        gr[j] = R2 * a * q0, gi[j] = R2 * b * q0; // R^2 / conj(zeta)
-    }
+        m_zr[j] = in.fixed_zeta[j - nm].real(), m_zi[j] = in.fixed_zeta[j - nm].imag();
+    const cplx s_map = (2.0 / flow.chord) * std::polar(1.0, kin.alpha);
+    locate_loop(LocateLoop{in.x, in.z, nm, n, s_map.real(), s_map.imag(), kin.H.real(),
+                           kin.H.imag(), R, m_zr.data(), m_zi.data(), m_izr.data(), m_izi.data(),
+                           m_imr.data(), m_imi.data(), m_ipr.data(), m_ipi.data(), m_img_r.data(),
+                           m_img_i.data()});
+    const double *zr = m_zr.data(), *zi = m_zi.data(), *imr = m_imr.data(), *imi = m_imi.data();
     // kutta_kappa: (R^2 - |zeta|^2) / |R - zeta|^2
     double W = 0.0;
     for (std::size_t j = 0; j < kutta_count; ++j)
@@ -282,7 +464,7 @@ void WakeEvaluator::cauchy_sums(const FlowParams& flow, const Input& in, std::si
 //   dw_body(zeta) = conj(v_inf) - A iz^2 - 2 B iz^3 + G0 / (2 pi i) iz,
 //   x''/x' = 2 R^2 iz / ((zeta - R)(zeta + R)),
 //   1 / x'(zeta) = (R / c) zeta^2 / ((zeta - R)(zeta + R)),   1 / c = 4 chi / l.
-// Plain pointers, pairs of doubles (cmul) and no lambdas in the loops, so that they vectorise.
+// The loop is velocity_loop (per ISA).
 void WakeEvaluator::local_velocities(const FlowParams& flow, const PlateKinematics& kin,
                                      const Input& in, std::size_t t0) {
     const std::size_t n = in.n, nm = in.n_moving;
@@ -293,41 +475,17 @@ void WakeEvaluator::local_velocities(const FlowParams& flow, const PlateKinemati
     const cplx inv_2pi_i = 1.0 / k_2pi_i;
     const cplx routh_f = R2 * inv_2pi_i; // Gamma / (4 pi i) * 2 R^2
     const cplx R_over_c = R * (4.0 / flow.chord) * std::polar(1.0, kin.alpha);
-    const double *zr = m_zr.data(), *zi = m_zi.data(), *izr = m_izr.data(), *izi = m_izi.data();
-    const double *imr = m_imr.data(), *imi = m_imi.data(), *ipr = m_ipr.data(), *ipi = m_ipi.data();
-    const double *kr = m_kr.data(), *ki = m_ki.data(), *gam = in.gamma;
-    double* __restrict lx = m_lx.data();
-    double* __restrict lz = m_lz.data();
-    const double cvr = body.cv.real(), cvi = body.cv.imag(), Ar = body.A.real(), Ai = body.A.imag();
-    const double B2r = body.B2.real(), B2i = body.B2.imag();
-    const double G0r = body.G0.real(), G0i = body.G0.imag();
-    const double i2r = inv_2pi_i.real(), i2i = inv_2pi_i.imag();
-    const double rfr = routh_f.real(), rfi = routh_f.imag();
-    const double Rcr = R_over_c.real(), Rci = R_over_c.imag();
-#pragma omp simd
-    for (std::size_t j = t0; j < n; ++j) {
-        const double ar = izr[j], ai = izi[j];
-        double a2r, a2i, a3r, a3i, qr, qi, t1r, t1i, t2r, t2i, t3r, t3i, t4r, t4i, t5r, t5i;
-        cmul(ar, ai, ar, ai, a2r, a2i);               // iz^2
-        cmul(a2r, a2i, ar, ai, a3r, a3i);             // iz^3
-        cmul(imr[j], imi[j], ipr[j], ipi[j], qr, qi); // 1 / (zeta^2 - R^2)
-        cmul(Ar, Ai, a2r, a2i, t1r, t1i);             // A iz^2
-        cmul(B2r, B2i, a3r, a3i, t2r, t2i);           // 2 B iz^3
-        cmul(G0r, G0i, ar, ai, t3r, t3i);             // G0 / (2 pi i) iz
-        cmul(kr[j], ki[j], i2r, i2i, t4r, t4i);       // K / (2 pi i)
-        cmul(ar, ai, qr, qi, t5r, t5i);               // iz q
-        double rr, ri;                                // the Routh term
-        cmul(gam[j] * rfr, gam[j] * rfi, t5r, t5i, rr, ri);
-        // Local velocity less the vortex's own singular part, with the Routh correction.
-        const double wr = cvr - t1r - t2r + t3r + t4r - rr;
-        const double wi = cvi - t1i - t2i + t3i + t4i - ri;
-        double z2r, z2i, dr, di, ur, ui;
-        cmul(zr[j], zi[j], zr[j], zi[j], z2r, z2i);
-        cmul(z2r, z2i, qr, qi, dr, di);
-        cmul(Rcr, Rci, dr, di, dr, di); // 1 / x'(zeta)
-        cmul(wr, wi, dr, di, ur, ui);
-        lx[j] = ur, lz[j] = -ui;
-    }
+    velocity_loop(VelocityLoop{t0,           n,
+                               m_zr.data(),  m_zi.data(),
+                               m_izr.data(), m_izi.data(),
+                               m_imr.data(), m_imi.data(),
+                               m_ipr.data(), m_ipi.data(),
+                               m_kr.data(),  m_ki.data(),
+                               in.gamma,     body.cv,
+                               body.A,       body.B2,
+                               body.G0,      inv_2pi_i,
+                               routh_f,      R_over_c,
+                               m_lx.data(),  m_lz.data()});
     if (in.vortex_core > 0.0) core_correction(in, t0);
     if (in.gust != nullptr) {
         const ConformalMap map = kin.map(flow);
@@ -351,86 +509,47 @@ void WakeEvaluator::convection_velocities(const FlowParams& flow, const PlateKin
     const cplx u_free = flow.u_inf * std::polar(1.0, flow.beta);
     const cplx rot = -k_i * kin.alpha_dot * kin.map(flow).c();
     const cplx R_over_c = R * (4.0 / flow.chord) * std::polar(1.0, kin.alpha);
-    const double Rcr = R_over_c.real(), Rci = R_over_c.imag();
-    const double Hdr = kin.H_dot.real(), Hdi = kin.H_dot.imag(), rotr = rot.real(),
-                 roti = rot.imag();
-    const double *zr = m_zr.data(), *zi = m_zi.data(), *izr = m_izr.data(), *izi = m_izi.data();
-    const double *imr = m_imr.data(), *imi = m_imi.data(), *ipr = m_ipr.data(), *ipi = m_ipi.data();
-    double* __restrict uxp = m_ux.data();
-    double* __restrict uzp = m_uz.data();
-    double* __restrict zdr = m_zdr.data();
-    double* __restrict zdi = m_zdi.data();
     if (in.flat_wake) {
-        std::fill_n(uxp, nm, u_free.real()), std::fill_n(uzp, nm, u_free.imag());
+        std::fill_n(m_ux.begin(), nm, u_free.real()), std::fill_n(m_uz.begin(), nm, u_free.imag());
     } else {
-        std::copy_n(m_lx.data(), nm, uxp), std::copy_n(m_lz.data(), nm, uzp);
+        std::copy_n(m_lx.begin(), nm, m_ux.begin()), std::copy_n(m_lz.begin(), nm, m_uz.begin());
     }
-#pragma omp simd
-    for (std::size_t j = 0; j < nm; ++j) {
-        const double xr = uxp[j], xi = uzp[j];
-        double pvr, pvi, z2r, z2i, qr, qi, dr, di, zdr_, zdi_;
-        cmul(rotr, roti, inv_R * zr[j] + R * izr[j], inv_R * zi[j] + R * izi[j], pvr, pvi);
-        pvr += Hdr, pvi += Hdi; // point_velocity
-        cmul(zr[j], zi[j], zr[j], zi[j], z2r, z2i);
-        cmul(imr[j], imi[j], ipr[j], ipi[j], qr, qi);
-        cmul(z2r, z2i, qr, qi, dr, di);
-        cmul(Rcr, Rci, dr, di, dr, di); // 1 / x'(zeta)
-        cmul(xr - pvr, xi - pvi, dr, di, zdr_, zdi_);
-        zdr[j] = zdr_, zdi[j] = zdi_;
-    }
+    convection_loop(ConvectionLoop{nm, m_zr.data(), m_zi.data(), m_izr.data(), m_izi.data(),
+                                   m_imr.data(), m_imi.data(), m_ipr.data(), m_ipi.data(),
+                                   m_ux.data(), m_uz.data(), R, kin.H_dot, rot, R_over_c,
+                                   m_zdr.data(), m_zdi.data()});
     for (std::size_t j = nm; j < n; ++j) {
-        const cplx pv = kin.H_dot + rot * (cplx(zr[j], zi[j]) * inv_R + R * cplx(izr[j], izi[j]));
-        uxp[j] = pv.real(), uzp[j] = pv.imag();
-        zdr[j] = 0.0, zdi[j] = 0.0;
+        const cplx pv =
+            kin.H_dot + rot * (cplx(m_zr[j], m_zi[j]) * inv_R + R * cplx(m_izr[j], m_izi[j]));
+        m_ux[j] = pv.real(), m_uz[j] = pv.imag();
+        m_zdr[j] = 0.0, m_zdi[j] = 0.0;
     }
 }
 
 // Coefficients of Eq. 23, O(N) given the image sums T_j = sum_k G_k / (z_k - R^2/conj z_j),
 // with 1 / conj(zeta +- R) = conj(1 / (zeta +- R)) and, for the image R^2 / conj(zeta),
-// 1 / (+-R - R^2 / conj zeta) = +-(conj zeta / R) conj(1 / (zeta -+ R)). Real accumulators, so
-// that the loop vectorises (omp simd reduction).
+// 1 / (+-R - R^2 / conj zeta) = +-(conj zeta / R) conj(1 / (zeta -+ R)); the sums in
+// coefficient_loop (per ISA, an omp simd reduction).
 WakeCoefficients WakeEvaluator::wake_coefficients(const FlowParams& flow,
                                                   const PlateKinematics& kin,
                                                   const Input& in) const {
     const std::size_t n = in.n;
-    const double R = flow.R, R2 = R * R, inv_R = 1.0 / R;
-    double gsum = 0, a1r = 0, a1i = 0, a2r = 0, a2i = 0, a1dr = 0, a1di = 0, a2dr = 0, a2di = 0;
-    double bmr = 0, bmi = 0, bpr = 0, bpi = 0, cmr = 0, cmi = 0, cpr = 0, cpi = 0, dr = 0, di = 0;
-    double ter = 0, tei = 0, ler = 0, lei = 0;
-#pragma omp simd reduction(+ : gsum, a1r, a1i, a2r, a2i, a1dr, a1di, a2dr, a2di, bmr, bmi, bpr,   \
-                               bpi, cmr, cmi, cpr, cpi, dr, di, ter, tei, ler, lei)
-    for (std::size_t j = 0; j < n; ++j) {
-        const double g = in.gamma[j];
-        const cplx z(m_zr[j], m_zi[j]), zd(m_zdr[j], m_zdi[j]);
-        const cplx iz(m_izr[j], m_izi[j]), im(m_imr[j], m_imi[j]), ip(m_ipr[j], m_ipi[j]);
-        const cplx iz2 = iz * iz, zd_iz2 = zd * iz2, zd_iz3 = zd_iz2 * iz;
-        const cplx T = -cplx(m_tr[j], m_ti[j]);
-        const cplx cm = std::conj(ip) * T, cp = std::conj(im) * T, dd = std::conj(iz) * T;
-        const cplx zc_R = std::conj(z) * inv_R;
-        const cplx tt = im + zc_R * std::conj(im), ll = ip - zc_R * std::conj(ip);
-        gsum += g;
-        a1r += g * iz.real(), a1i += g * iz.imag();
-        a2r += g * iz2.real(), a2i += g * iz2.imag();
-        a1dr -= g * zd_iz2.real(), a1di -= g * zd_iz2.imag();
-        a2dr -= g * zd_iz3.real(), a2di -= g * zd_iz3.imag();
-        bmr += g * ip.real(), bmi += g * ip.imag();
-        bpr += g * im.real(), bpi += g * im.imag();
-        cmr += g * cm.real(), cmi += g * cm.imag();
-        cpr += g * cp.real(), cpi += g * cp.imag();
-        dr += g * dd.real(), di += g * dd.imag();
-        ter -= g * tt.real(), tei -= g * tt.imag();
-        ler -= g * ll.real(), lei -= g * ll.imag();
-    }
+    const double R = flow.R, R2 = R * R;
+    const CoefficientSums S = coefficient_loop(
+        CoefficientLoop{n, in.gamma, m_zr.data(), m_zi.data(), m_zdr.data(), m_zdi.data(),
+                        m_izr.data(), m_izi.data(), m_imr.data(), m_imi.data(), m_ipr.data(),
+                        m_ipi.data(), m_tr.data(), m_ti.data(), R});
+    auto sum = [&S](int k) { return cplx(S[2 * k - 1], S[2 * k]); }; // k = 1 ... 11
     WakeCoefficients c;
-    c.a1 = R * cplx(a1r, a1i), c.a2 = R2 * cplx(a2r, a2i);
-    c.a1_dot = R * cplx(a1dr, a1di), c.a2_dot = 2.0 * R2 * cplx(a2dr, a2di);
-    c.b_minus = R * cplx(bmr, bmi), c.b_plus = R * cplx(bpr, bpi);
-    c.c_minus = 2.0 * R2 * cplx(cmr, cmi), c.c_plus = 2.0 * R2 * cplx(cpr, cpi);
-    c.d = 2.0 * R2 * cplx(dr, di);
-    c.Gamma_b = flow.Gamma_b0 - gsum;
+    c.a1 = R * sum(1), c.a2 = R2 * sum(2);
+    c.a1_dot = R * sum(3), c.a2_dot = 2.0 * R2 * sum(4);
+    c.b_minus = R * sum(5), c.b_plus = R * sum(6);
+    c.c_minus = 2.0 * R2 * sum(7), c.c_plus = 2.0 * R2 * sum(8);
+    c.d = 2.0 * R2 * sum(9);
+    c.Gamma_b = flow.Gamma_b0 - S[0];
     const cplx Rc(R, 0.0);
-    c.dw_te = dw_body(flow, kin, Rc) + cplx(ter, tei) / k_2pi_i;
-    c.dw_le = dw_body(flow, kin, -Rc) + cplx(ler, lei) / k_2pi_i;
+    c.dw_te = dw_body(flow, kin, Rc) + sum(10) / k_2pi_i;
+    c.dw_le = dw_body(flow, kin, -Rc) + sum(11) / k_2pi_i;
     return c;
 }
 
