@@ -4,6 +4,10 @@
 //   vortex_sum_plain/<N>/1                 the plain omp-simd loop of the same ISA (baseline)
 //   vortex_sum_tol/<set>/<e>/1             FMM at N = 1e5, tolerance 10^-e (e = 4 ... 14), set =
 //                                          uniform, wake or clustered (nested Gaussian clusters)
+//   wake_sums/<N>/1                        wake_sums (wake_sums.hpp: both sums of a wake
+//                                          evaluation) in the circle plane, N = 64 ... 1000 (the
+//                                          counts of far-wake cases), the wake of wake_eval
+//                                          (bench_case.cpp) mapped to the circle plane
 // Every row runs the build of kernel_isa(): WAKESWEEP_ISA=default|x86-64-v3|x86-64-v4 forces
 // one (vortex_sums.hpp), and the context line vortex_sum_isa names it.
 // kind = direct or fmm (tolerance 1e-10), N = 1e3 ... 1e6, threads = 1, 2.
@@ -27,6 +31,7 @@
 //   build_fraction     time of the two tree builds (of the last call) / best time
 #include "wakesweep/model/fmm.hpp"
 #include "wakesweep/model/vortex_sums.hpp"
+#include "wakesweep/model/wake_sums.hpp"
 
 #include <benchmark/benchmark.h>
 #include <omp.h>
@@ -34,6 +39,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <complex>
 #include <ctime>
 #include <map>
 #include <random>
@@ -282,6 +288,74 @@ void bench_plain(benchmark::State& state, std::size_t n) {
     state.counters["best_seconds"] = best;
 }
 
+// The wake of wake_eval (bench_case.cpp: a wavy sheet from the trailing edge, 0.02 chords per
+// vortex, its last tenth a rolled-up starting vortex, plus the nascent vortex) in the circle
+// plane of the plate of chord 1 (R = 0.25): zeta = (x + sqrt(x - 2R) sqrt(x + 2R)) / 2, the
+// branch outside |zeta| = R of the inverse of x = zeta + R^2 / zeta.
+Cloud circle_wake(std::size_t n) {
+    constexpr double R = 0.25, step = 0.02;
+    Cloud c;
+    const std::size_t n_wake = n - 1, n_spiral = n_wake / 10;
+    auto push = [&](double x, double z, double g) {
+        const std::complex<double> p(x, z);
+        const std::complex<double> q = 0.5 * (p + std::sqrt(p - 2 * R) * std::sqrt(p + 2 * R));
+        c.re.push_back(q.real()), c.im.push_back(q.imag()), c.g.push_back(g);
+    };
+    for (std::size_t j = 0; j < n_wake; ++j) {
+        if (j < n_wake - n_spiral) {
+            const double s = 0.52 + step * static_cast<double>(j);
+            push(s, 0.02 * std::sin(0.4 * s), 2e-3 * std::cos(0.4 * s));
+        } else {
+            const double u =
+                static_cast<double>(j - (n_wake - n_spiral)) / static_cast<double>(n_spiral);
+            const double th = 25.0 * std::sqrt(u), r = 0.6 * (1.0 - u) + 0.01;
+            push(0.52 + step * static_cast<double>(n_wake - n_spiral) + r * std::cos(th),
+                 r * std::sin(th), -0.01);
+        }
+    }
+    c.re.push_back(R * 1.05), c.im.push_back(0.0), c.g.push_back(5e-3); // the nascent vortex
+    return c;
+}
+
+// wake_sums of circle_wake(n), one thread, its own workspace (reserved, as a Simulation does).
+// max_rel_error: max over the vortices of |K - K_ref| / sum|terms of K| and the same for T.
+void bench_wake_sums(benchmark::State& state, std::size_t n) {
+    const Cloud c = circle_wake(n);
+    constexpr double R = 0.25;
+    std::vector<double> kr(n), ki(n), tr(n), ti(n);
+    WakeSumsWorkspace ws;
+    ws.reserve(n);
+    double best = 1e300;
+    for (auto _ : state) {
+        const auto t0 = std::chrono::steady_clock::now();
+        wake_sums(c.view(), c.g.data(), R, kr.data(), ki.data(), tr.data(), ti.data(), 1, &ws);
+        const double dt =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        state.SetIterationTime(dt);
+        best = std::min(best, dt);
+        benchmark::DoNotOptimize(kr.data());
+    }
+    std::vector<double> Kr(n), Ki(n), Tr(n), Ti(n);
+    wake_sums_reference(c.view(), c.g.data(), R, Kr.data(), Ki.data(), Tr.data(), Ti.data());
+    double err = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double m = R * R / (c.re[i] * c.re[i] + c.im[i] * c.im[i]);
+        const double wr = m * c.re[i], wi = m * c.im[i];
+        double sk = 0, st = 0;
+        for (std::size_t j = 0; j < n; ++j) {
+            const double mj = R * R / (c.re[j] * c.re[j] + c.im[j] * c.im[j]);
+            const double d = std::hypot(c.re[i] - c.re[j], c.im[i] - c.im[j]);
+            if (d > 0) sk += std::abs(c.g[j]) / d;
+            sk += std::abs(c.g[j]) / std::hypot(c.re[i] - mj * c.re[j], c.im[i] - mj * c.im[j]);
+            st += std::abs(c.g[j]) / std::hypot(wr - c.re[j], wi - c.im[j]);
+        }
+        err = std::max({err, std::abs(kr[i] - Kr[i]) / sk, std::abs(ki[i] - Ki[i]) / sk,
+                        std::abs(tr[i] - Tr[i]) / st, std::abs(ti[i] - Ti[i]) / st});
+    }
+    state.counters["best_us"] = best * 1e6;
+    state.counters["max_rel_error"] = err;
+}
+
 // Iterations so that a case takes about two seconds of kernel time (10 to 50).
 benchmark::IterationCount iterations(bool fmm, std::size_t n, int threads) {
     const double pairs = fmm ? 0.0
@@ -316,6 +390,12 @@ const int k_registered = [] {
             ->UseManualTime()
             ->Unit(benchmark::kMillisecond)
             ->Iterations(n > 3000 ? 10 : 30);
+    for (const std::size_t n : {64, 100, 150, 200, 300, 500, 1000})
+        benchmark::RegisterBenchmark(("wake_sums/" + std::to_string(n) + "/1").c_str(),
+                                     [=](benchmark::State& st) { bench_wake_sums(st, n); })
+            ->UseManualTime()
+            ->Unit(benchmark::kMicrosecond)
+            ->Iterations(n > 300 ? 2000 : 5000);
     const char* sets[] = {"uniform", "wake", "clustered"};
     for (int set = 0; set < 3; ++set)
         for (int e = 4; e <= 14; e += 2)
