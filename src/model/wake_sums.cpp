@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <omp.h>
 
 namespace wakesweep::model {
@@ -130,8 +132,8 @@ template <std::size_t G, bool cols>
 WAKESWEEP_INLINE void block_pairs(const double* __restrict ts, std::size_t nt,
                                   const double* __restrict ss, std::size_t ns, std::size_t k_block,
                                   double* __restrict row, double* __restrict col) {
-    double* __restrict c_vr = col + a_vr * k_block;
-    double* __restrict c_vi = col + a_vi * k_block;
+    double* __restrict c_vr = cols ? col + a_vr * k_block : nullptr;
+    double* __restrict c_vi = cols ? col + a_vi * k_block : nullptr;
     (void)c_vr, (void)c_vi;
     std::size_t i = 0;
     if constexpr (G == 4)
@@ -141,33 +143,30 @@ WAKESWEEP_INLINE void block_pairs(const double* __restrict ts, std::size_t nt,
     for (; i < nt; ++i) WS_GROUP(WS_LIST1, WS_RED1, cols)
 }
 
-// The pairs within one block (row zeroed), each unordered pair once: targets i ... i+3 against
-// the vortices after them (both ways: their column parts go to the same row buffer, at other
-// vortices), then the ordered pairs within the group of four; the last nt % 4 ordered.
-WAKESWEEP_INLINE void diag_pairs(const double* __restrict ts, std::size_t nt, std::size_t k_block,
-                                 double* __restrict row) {
+// Source counts are padded to a multiple of k_pad (one AVX-512 register) with sources of zero
+// strength at the centre (wake_sums fills them): they add exact zeros to the row parts, their
+// column parts are never read, and the source loops run without a scalar remainder (a
+// quarter of the time of the pair pass at N = 300 before).
+constexpr std::size_t k_pad = 8;
+inline std::size_t padded(std::size_t n, std::size_t k_block) {
+    return std::min(k_block, (n + k_pad - 1) / k_pad * k_pad);
+}
+
+// The pairs within one block (row zeroed), each unordered pair once, in tiles of k_pad
+// targets: a tile against the vortices after it (both ways: their column parts go to the same
+// row buffer, at other vortices), then the ordered pairs within the tile (i = k adds zero,
+// d = 0); the last nt % k_pad ordered. Sources up to ntp >= nt (padding), so that every source
+// loop but the last has a multiple of k_pad iterations.
+template <std::size_t G>
+WAKESWEEP_INLINE void diag_pairs(const double* __restrict ts, std::size_t nt, std::size_t ntp,
+                                 std::size_t k_block, double* __restrict row) {
     std::size_t i = 0;
-    for (; i + 4 <= nt; i += 4) {
-        {
-            const double* __restrict ss = ts + i + 4;
-            const std::size_t ns = nt - i - 4;
-            double* __restrict c_vr = row + a_vr * k_block + i + 4;
-            double* __restrict c_vi = row + a_vi * k_block + i + 4;
-            WS_GROUP(WS_LIST4, WS_RED4, true)
-        }
-        {
-            const double* __restrict ss = ts + i;
-            constexpr std::size_t ns = 4;
-            double *c_vr = nullptr, *c_vi = nullptr; // unused (no column parts)
-            (void)c_vr, (void)c_vi;
-            WS_GROUP(WS_LIST4, WS_RED4, false)
-        }
+    for (; i + k_pad <= nt; i += k_pad) {
+        block_pairs<G, true>(ts + i, k_pad, ts + i + k_pad, ntp - i - k_pad, k_block, row + i,
+                             row + i + k_pad);
+        block_pairs<G, false>(ts + i, k_pad, ts + i, k_pad, k_block, row + i, nullptr);
     }
-    const double* __restrict ss = ts + i;
-    const std::size_t ns = nt - i;
-    double *c_vr = nullptr, *c_vi = nullptr;
-    (void)c_vr, (void)c_vi;
-    for (; i < nt; ++i) WS_GROUP(WS_LIST1, WS_RED1, false)
+    block_pairs<1, false>(ts + i, nt - i, ts + i, ntp - i, k_block, row + i, nullptr);
 }
 
 // Slot of the column part of block pair (I, J > I): row-major over I < J.
@@ -184,12 +183,134 @@ WAKESWEEP_INLINE void task_body(std::size_t I, std::size_t nb, std::size_t n, st
     const double* ts = src + I * s_count * B;
     double* rI = row + I * a_count * B;
     std::fill_n(rI, a_count * B, 0.0);
-    diag_pairs(ts, nI, B, rI);
+    diag_pairs<G>(ts, nI, padded(nI, B), B, rI);
     for (std::size_t J = I + 1; J < nb; ++J) {
-        const std::size_t nJ = std::min(B, n - J * B);
+        const std::size_t nJ = padded(std::min(B, n - J * B), B);
         double* c = col + pair_slot(I, J, nb) * a_count * B;
         std::fill_n(c, a_count * B, 0.0);
         block_pairs<G, true>(ts, nI, src + J * s_count * B, nJ, B, rI, c);
+    }
+}
+
+// ---- Small N: V and T in one pass over the unordered pairs ((F) of the header). ----
+
+// Accumulated parts of a vortex in the fused pass: V and S = sum_k G_k / H_ik.
+enum : std::size_t { f_vr, f_vi, f_sr, f_si, f_count };
+
+// Guard of |d|^2 in the fused pass: the divisor is (|d|^2 + k_tiny_f) |H|^2, and for d = 0
+// (i = k) it must stay a normal number so that b = (|d|^2 + k_tiny_f) q = 1/|H|^2 keeps full
+// precision: |H|^2 >= (|z|^2 - R^2)^2 is far above 1e-100 for any vortex off the circle. Bit for
+// bit |d|^2 for |d|^2 > 1e-184.
+constexpr double k_tiny_f = 1e-200;
+
+// One division for both fractions of a pair: q = 1/(D E), D = |d|^2, E = |H|^2, a = E q = 1/D,
+// b = D q = 1/E; H_tk = R^2 - conj(z_t) z_k = hr + i hi.
+#define WF_PAIR(t)                                                                                 \
+    const double dr##t = x##t - xk, di##t = y##t - yk;                                             \
+    const double hr##t = R2 - (x##t * xk + y##t * yk), hi##t = y##t * xk - x##t * yk;              \
+    const double D##t = dr##t * dr##t + (di##t * di##t + k_tiny_f);                                \
+    const double E##t = hr##t * hr##t + hi##t * hi##t;                                             \
+    const double q##t = 1.0 / (D##t * E##t);                                                       \
+    const double a##t = E##t * q##t, b##t = D##t * q##t;
+
+// What source k adds to target t: V += G_k conj(d) a, S += G_k / H_tk = G_k conj(H_tk) b.
+#define WF_ROW(t)                                                                                  \
+    {                                                                                              \
+        const double ga = gk * a##t, gb = gk * b##t;                                               \
+        vr##t += ga * dr##t;                                                                       \
+        vi##t -= ga * di##t;                                                                       \
+        sr##t += gb * hr##t;                                                                       \
+        si##t -= gb * hi##t;                                                                       \
+    }
+
+// What target t adds to source k: d_kt = -d_tk, 1/H_kt = 1/conj(H_tk) = H_tk b.
+#define WF_COL(t)                                                                                  \
+    {                                                                                              \
+        const double ga = g##t * a##t, gb = g##t * b##t;                                           \
+        cvr -= ga * dr##t;                                                                         \
+        cvi += ga * di##t;                                                                         \
+        csr += gb * hr##t;                                                                         \
+        csi += gb * hi##t;                                                                         \
+    }
+
+#define WF_LOAD_TARGET(t)                                                                          \
+    const double x##t = ts[s_x * k_block + i + t], y##t = ts[s_y * k_block + i + t];               \
+    const double g##t = ts[s_g * k_block + i + t];                                                 \
+    double vr##t = 0, vi##t = 0, sr##t = 0, si##t = 0;                                             \
+    (void)g##t;
+
+#define WF_STORE_ROW(t)                                                                            \
+    row[f_vr * k_block + i + t] += vr##t, row[f_vi * k_block + i + t] += vi##t;                    \
+    row[f_sr * k_block + i + t] += sr##t, row[f_si * k_block + i + t] += si##t;
+
+#define WF_RED1 vr0, vi0, sr0, si0
+#define WF_RED2 WF_RED1, vr1, vi1, sr1, si1
+#define WF_RED4 WF_RED2, vr2, vi2, sr2, si2, vr3, vi3, sr3, si3
+
+// WS_GROUP with both fractions per pair.
+#define WF_GROUP(LIST, RED, cols)                                                                  \
+    {                                                                                              \
+        LIST(WF_LOAD_TARGET)                                                                       \
+        WS_PRAGMA(omp simd reduction(+ : RED))                                                     \
+        for (std::size_t k = 0; k < ns; ++k) {                                                     \
+            WS_LOAD_SOURCE                                                                         \
+            LIST(WF_PAIR)                                                                          \
+            LIST(WF_ROW)                                                                           \
+            if constexpr (cols) {                                                                  \
+                double cvr = 0, cvi = 0, csr = 0, csi = 0;                                         \
+                LIST(WF_COL)                                                                       \
+                c_vr[k] += cvr, c_vi[k] += cvi, c_sr[k] += csr, c_si[k] += csi;                    \
+            }                                                                                      \
+        }                                                                                          \
+        LIST(WF_STORE_ROW)                                                                         \
+    }
+
+// block_pairs and diag_pairs of the fused pass (f_count parts per vortex). The ordered pairs
+// of a diagonal group include i = k: its V term is zero (d = 0), its S term G_i / H_ii the
+// diagonal of the image sum.
+template <std::size_t G, bool cols>
+WAKESWEEP_INLINE void block_pairs_f(const double* __restrict ts, std::size_t nt,
+                                    const double* __restrict ss, std::size_t ns,
+                                    std::size_t k_block, double R2, double* __restrict row,
+                                    double* __restrict col) {
+    double* __restrict c_vr = cols ? col + f_vr * k_block : nullptr;
+    double* __restrict c_vi = cols ? col + f_vi * k_block : nullptr;
+    double* __restrict c_sr = cols ? col + f_sr * k_block : nullptr;
+    double* __restrict c_si = cols ? col + f_si * k_block : nullptr;
+    (void)c_vr, (void)c_vi, (void)c_sr, (void)c_si;
+    std::size_t i = 0;
+    if constexpr (G == 4)
+        for (; i + 4 <= nt; i += 4) WF_GROUP(WS_LIST4, WF_RED4, cols)
+    if constexpr (G >= 2)
+        for (; i + 2 <= nt; i += 2) WF_GROUP(WS_LIST2, WF_RED2, cols)
+    for (; i < nt; ++i) WF_GROUP(WS_LIST1, WF_RED1, cols)
+}
+
+template <std::size_t G>
+WAKESWEEP_INLINE void diag_pairs_f(const double* __restrict ts, std::size_t nt, std::size_t ntp,
+                                   std::size_t k_block, double R2, double* __restrict row) {
+    std::size_t i = 0;
+    for (; i + k_pad <= nt; i += k_pad) {
+        block_pairs_f<G, true>(ts + i, k_pad, ts + i + k_pad, ntp - i - k_pad, k_block, R2, row + i,
+                               row + i + k_pad);
+        block_pairs_f<G, false>(ts + i, k_pad, ts + i, k_pad, k_block, R2, row + i, nullptr);
+    }
+    block_pairs_f<1, false>(ts + i, nt - i, ts + i, ntp - i, k_block, R2, row + i, nullptr);
+}
+
+template <std::size_t G>
+WAKESWEEP_INLINE void task_body_f(std::size_t I, std::size_t nb, std::size_t n, std::size_t B,
+                                  double R2, const double* src, double* row, double* col) {
+    const std::size_t nI = std::min(B, n - I * B);
+    const double* ts = src + I * s_count * B;
+    double* rI = row + I * f_count * B;
+    std::fill_n(rI, f_count * B, 0.0);
+    diag_pairs_f<G>(ts, nI, padded(nI, B), B, R2, rI);
+    for (std::size_t J = I + 1; J < nb; ++J) {
+        const std::size_t nJ = padded(std::min(B, n - J * B), B);
+        double* c = col + pair_slot(I, J, nb) * f_count * B;
+        std::fill_n(c, f_count * B, 0.0);
+        block_pairs_f<G, true>(ts, nI, src + J * s_count * B, nJ, B, R2, rI, c);
     }
 }
 
@@ -229,7 +350,8 @@ struct ShellView {
     const double *wx, *wy, *ur, *ui; // their images R^2 / conj z and u = R / conj z
     const std::size_t* start;        // first sorted vortex of each shell
     const int *bs, *terms;           // per sorted target: first expanded shell, terms
-    const double *C_re, *C_im;       // suffix moments, k_pmax per shell
+    const int* slot;                 // per shell: its row of C (an empty shell shares the next's)
+    const double *C_re, *C_im;       // suffix moments, pmax per row
     int pmax;
     double inv_R;
     std::size_t n; // targets past n (padding of the last group) have no direct part
@@ -254,11 +376,30 @@ WAKESWEEP_INLINE void image_group_body(const ShellView& s, std::size_t t0, doubl
         }
         T_re[t] = dr_, T_im[t] = di_;
         P = std::max(P, s.terms[t]);
-        off[l] = static_cast<std::size_t>(s.bs[t]) * static_cast<std::size_t>(s.pmax);
+        off[l] = static_cast<std::size_t>(s.slot[s.bs[t]]) * static_cast<std::size_t>(s.pmax);
         ur[l] = s.ur[t], ui[l] = s.ui[t];
     }
     if (P == 0) return;
     // Horner over the group with its largest term count (more terms only lower the remainder).
+    bool one_row = true; // the usual case (targets sorted by shell): one row of C, no gathers
+    for (std::size_t l = 1; l < k_lanes; ++l) one_row &= off[l] == off[0];
+    if (one_row) {
+        const double* __restrict cr = s.C_re + off[0];
+        const double* __restrict ci = s.C_im + off[0];
+        for (std::size_t l = 0; l < k_lanes; ++l) sr[l] = cr[P - 1], si[l] = ci[P - 1];
+        for (int p = P - 2; p >= 0; --p) {
+            const double c_r = cr[p], c_i = ci[p];
+#pragma omp simd
+            for (std::size_t l = 0; l < k_lanes; ++l) {
+                const double nr = c_r + ur[l] * sr[l] - ui[l] * si[l];
+                const double ni = c_i + ur[l] * si[l] + ui[l] * sr[l];
+                sr[l] = nr, si[l] = ni;
+            }
+        }
+        for (std::size_t l = 0; l < k_lanes; ++l)
+            T_re[t0 + l] -= s.inv_R * sr[l], T_im[t0 + l] -= s.inv_R * si[l];
+        return;
+    }
     for (std::size_t l = 0; l < k_lanes; ++l)
         sr[l] = s.C_re[off[l] + P - 1], si[l] = s.C_im[off[l] + P - 1];
     for (int p = P - 2; p >= 0; --p) {
@@ -280,9 +421,11 @@ struct IsaFns {
     void (*moments)(const double*, const double*, const double*, std::size_t, std::size_t, int,
                     double*, double*, double*, double*);
     void (*images)(const ShellView&, std::size_t, double*, double*);
+    void (*task_f)(std::size_t, std::size_t, std::size_t, std::size_t, double, const double*,
+                   double*, double*);
 };
 
-#define WS_ISA_FNS(suffix, attr, G)                                                                \
+#define WS_ISA_FNS(suffix, attr, G, GF)                                                            \
     attr void task_##suffix(std::size_t I, std::size_t nb, std::size_t n, std::size_t B,           \
                             const double* src, double* row, double* col) {                         \
         task_body<G>(I, nb, n, B, src, row, col);                                                  \
@@ -294,13 +437,18 @@ struct IsaFns {
     }                                                                                              \
     attr void images_##suffix(const ShellView& s, std::size_t t0, double* T_re, double* T_im) {    \
         image_group_body(s, t0, T_re, T_im);                                                       \
+    }                                                                                              \
+    attr void task_f_##suffix(std::size_t I, std::size_t nb, std::size_t n, std::size_t B,         \
+                              double R2, const double* src, double* row, double* col) {            \
+        task_body_f<GF>(I, nb, n, B, R2, src, row, col);                                           \
     }
 
 // Four targets per source load in every build (measured: the baseline build with 16 SSE
-// registers spills, yet two or one targets were 10-20 % slower).
-WS_ISA_FNS(v0, , 4)
-WS_ISA_FNS(v3, WAKESWEEP_TARGET_V3, 4)
-WS_ISA_FNS(v4, WAKESWEEP_TARGET_V4, 4)
+// registers spills, yet two or one targets were 10-20 % slower; in the fused pass two or one
+// were no faster either, 2-15 %, at N = 64 ... 300).
+WS_ISA_FNS(v0, , 4, 4)
+WS_ISA_FNS(v3, WAKESWEEP_TARGET_V3, 4, 4)
+WS_ISA_FNS(v4, WAKESWEEP_TARGET_V4, 4, 4)
 
 // Terms P(tau) = the fewest with tau^P (1 + tau) / (1 - tau) <= k_eps (S3), tabulated at
 // tau = k_tau_max i / k_ptab, i = 0 ... k_ptab; a target takes the entry at or above its tau.
@@ -322,7 +470,10 @@ struct TermTable {
         for (int i = 0; i <= k_ptab; ++i) p[i] = terms_for(k_tau_max * i / k_ptab);
     }
     int operator()(double tau) const {
-        const int i = static_cast<int>(std::ceil(tau * (k_ptab / k_tau_max)));
+        // ceil (a library call in the baseline build) for x >= 0
+        const double x = tau * (k_ptab / k_tau_max);
+        int i = static_cast<int>(std::min(x, double{k_ptab}));
+        i += static_cast<double>(i) < x;
         return p[std::min(std::max(i, 0), k_ptab)];
     }
 };
@@ -330,12 +481,37 @@ struct TermTable {
 // Below this many vortices every image sum is direct (the moments would cost more).
 constexpr std::size_t k_expand_min = 64;
 
+// The fused pass (F) below this many vortices, per instruction set: where it and the
+// expansions cost the same (wake_sums alone, one thread, the wake of bench wake_sums/N/1, each
+// build forced with WAKESWEEP_ISA on the AMD EPYC Zen 5 development machine: equal at about 190
+// with AVX-512, 110 with AVX2, 80 with the baseline build).
+std::size_t fused_below(KernelIsa isa) {
+    switch (isa) {
+    case KernelIsa::x86_64_v4:
+        return 190;
+    case KernelIsa::x86_64_v3:
+        return 110;
+    case KernelIsa::baseline:
+        return 80;
+    }
+    return 0;
+}
+constexpr std::size_t k_fused_max = 190; // the largest fused_below
+
+// -ilogb(x) of a normal x from its exponent bits (ilogb is a library call).
+inline int minus_ilogb(double x) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &x, sizeof bits);
+    return 1023 - static_cast<int>((bits >> 52) & 0x7ff);
+}
+
 struct Sizes {
     std::size_t src, row, col;
 };
 Sizes sizes_for(std::size_t n) {
     const std::size_t B = block_size(n), nb = (n + B - 1) / B;
-    return {nb * s_count * B, nb * a_count * B, nb * (nb - 1) / 2 * a_count * B};
+    const std::size_t a = n < k_fused_max ? std::size_t{f_count} : std::size_t{a_count};
+    return {nb * s_count * B, nb * a * B, nb * (nb - 1) / 2 * a * B};
 }
 
 template <class V>
@@ -344,6 +520,10 @@ void grow(V& v, std::size_t n) {
 }
 
 } // namespace
+
+std::size_t wake_sums_fused_below() {
+    return fused_below(kernel_isa());
+}
 
 void WakeSumsWorkspace::reserve(std::size_t n) {
     // Every size up to n fits (the block size changes with n, so take the largest).
@@ -364,12 +544,19 @@ void WakeSumsWorkspace::reserve(std::size_t n) {
     capacity = std::max(capacity, n);
 }
 
-void wake_sums(PointsView v, const double* gamma, double R, double* K_re, double* K_im,
-               double* T_re, double* T_im, int threads_in, WakeSumsWorkspace* ws_in) {
+namespace {
+
+const IsaFns k_fns[3] = {{task_v0, moments_v0, images_v0, task_f_v0},
+                         {task_v3, moments_v3, images_v3, task_f_v3},
+                         {task_v4, moments_v4, images_v4, task_f_v4}};
+
+// The whole of wake_sums, built once per instruction set (its per-vortex loops of divisions and
+// square roots vectorise too) and calling that set's kernels.
+template <int Isa>
+WAKESWEEP_INLINE void wake_sums_body(PointsView v, const double* gamma, double R, double* K_re,
+                                     double* K_im, double* T_re, double* T_im, int threads_in,
+                                     WakeSumsWorkspace& ws) {
     const std::size_t n = v.n;
-    if (n == 0) return;
-    WakeSumsWorkspace local;
-    WakeSumsWorkspace& ws = ws_in != nullptr ? *ws_in : local;
     const std::size_t B = block_size(n), nb = (n + B - 1) / B;
     {
         // Grows only for a size above every earlier one (none after reserve(n_max)).
@@ -378,21 +565,70 @@ void wake_sums(PointsView v, const double* gamma, double R, double* K_re, double
             ws.row.size() < s.row)
             ws.reserve(std::max(n, ws.capacity + ws.capacity / 2));
     }
-    static const TermTable term_table;
-    const int pmax = terms_for(k_tau_max);
+    const IsaFns& fn = k_fns[Isa];
+    constexpr KernelIsa isa = static_cast<KernelIsa>(Isa);
     const double R2 = R * R;
     double* src = ws.src.data();
     double c0 = 0; // sum G ((K))
+    for (std::size_t I = 0; I < nb; ++I) {
+        double* s = src + I * s_count * B;
+        const std::size_t j0 = I * B, nI = std::min(B, n - j0);
+        for (std::size_t k = 0; k < nI; ++k) {
+            const double x = v.re[j0 + k], y = v.im[j0 + k], g = gamma[j0 + k];
+            s[s_x * B + k] = x, s[s_y * B + k] = y, s[s_g * B + k] = g;
+            c0 += g;
+        }
+        for (std::size_t k = nI; k < padded(nI, B); ++k) // padding: no strength, at the centre
+            s[s_x * B + k] = 0, s[s_y * B + k] = 0, s[s_g * B + k] = 0;
+    }
+    const int threads = threads_in > 0 ? threads_in : omp_get_max_threads();
+    // The same threshold as cauchy_sum: from 5e5 pairs.
+    const bool parallel = threads > 1 && nb > 1 && n * n >= 250000;
+    double* row = ws.row.data();
+    double* col = ws.col.data();
+    if (n < fused_below(isa)) {
+        // (F): V and S in one pass, T = conj(z) S, K from T ((K)).
+        if (parallel) {
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
+            for (std::size_t I = 0; I < nb; ++I) fn.task_f(I, nb, n, B, R2, src, row, col);
+        } else {
+            for (std::size_t I = 0; I < nb; ++I) fn.task_f(I, nb, n, B, R2, src, row, col);
+        }
+        for (std::size_t J = 0; J < nb; ++J) {
+            const std::size_t nJ = std::min(B, n - J * B);
+            double* r = row + J * f_count * B;
+            for (std::size_t I = 0; I < J; ++I) {
+                const double* c = col + pair_slot(I, J, nb) * f_count * B;
+                for (std::size_t m = 0; m < f_count * B; ++m) r[m] += c[m];
+            }
+            for (std::size_t k = 0; k < nJ; ++k) {
+                const std::size_t j = J * B + k;
+                const double x = v.re[j], y = v.im[j], z2 = x * x + y * y;
+                const double sr = r[f_sr * B + k], si = r[f_si * B + k];
+                const double tr_ = x * sr + y * si, ti_ = x * si - y * sr; // conj(z) S
+                T_re[j] = tr_, T_im[j] = ti_;
+                const double izr = x / z2, izi = -y / z2;
+                const double ar = R2 * (tr_ * izr + ti_ * izi) - c0; // conj T = tr_ - i ti_
+                const double ai = R2 * (tr_ * izi - ti_ * izr);
+                K_re[j] = r[f_vr * B + k] + (ar * izr - ai * izi);
+                K_im[j] = r[f_vi * B + k] + (ar * izi + ai * izr);
+            }
+        }
+        return;
+    }
+    static const TermTable term_table;
+    const int pmax = terms_for(k_tau_max);
+    // rho^2 = R^2/|z|^2 and R/|z|^2 per vortex, kept (in the power scratch) for the sorted copy.
+    double* m_ = ws.pr.data();
+    double* u_ = ws.pi.data();
     for (std::size_t j = 0; j < n; ++j) {
-        double* s = src + (j / B) * s_count * B + j % B;
-        const double x = v.re[j], y = v.im[j], g = gamma[j], z2 = x * x + y * y;
-        s[s_x * B] = x, s[s_y * B] = y, s[s_g * B] = g;
-        c0 += g;
+        const double x = v.re[j], y = v.im[j], z2 = x * x + y * y;
         const double rho2 = R2 / z2;
+        m_[j] = rho2, u_[j] = R / z2;
         ws.rho[j] = std::sqrt(rho2);
         ws.shell[j] = static_cast<unsigned char>(rho2 >= 1.0      ? 0
                                                  : rho2 < 0x1p-62 ? k_shells - 1
-                                                                  : -std::ilogb(rho2));
+                                                                  : minus_ilogb(rho2));
     }
     // Counting sort of the vortices by shell (stable: source order within a shell).
     std::size_t* start = ws.start.data();
@@ -404,8 +640,8 @@ void wake_sums(PointsView v, const double* gamma, double R, double* K_re, double
     const bool expand = n >= k_expand_min;
     for (std::size_t t = 0; t < n; ++t) {
         const std::size_t j = ws.perm[t];
-        const double x = v.re[j], y = v.im[j], z2 = x * x + y * y;
-        const double m = R2 / z2, u = R / z2; // as wake_sums_reference: w = m z
+        const double x = v.re[j], y = v.im[j];
+        const double m = m_[j], u = u_[j]; // as wake_sums_reference: w = m z
         ws.sx[t] = x, ws.sy[t] = y, ws.sg[t] = gamma[j];
         ws.swx[t] = m * x, ws.swy[t] = m * y;
         ws.sur[t] = u * x, ws.sui[t] = u * y;  // u = R / conj z
@@ -419,15 +655,13 @@ void wake_sums(PointsView v, const double* gamma, double R, double* K_re, double
         for (std::size_t t = start[b]; t < start[b + 1]; ++t) r = std::max(r, ws.rho[ws.perm[t]]);
         rho_max[b] = r;
     }
-    static const IsaFns fns[3] = {{task_v0, moments_v0, images_v0},
-                                  {task_v3, moments_v3, images_v3},
-                                  {task_v4, moments_v4, images_v4}};
-    const IsaFns& fn = fns[static_cast<int>(kernel_isa())];
     double* C_re = ws.C_re.data();
     double* C_im = ws.C_im.data();
     const std::size_t P = static_cast<std::size_t>(pmax);
     std::fill_n(C_re + k_shells * P, P, 0.0), std::fill_n(C_im + k_shells * P, P, 0.0);
     int first_expanded = k_shells; // the nearest shell any target expands
+    int slot[k_shells + 1];        // row of C per shell: an empty shell has its successor's sums
+    slot[k_shells] = k_shells;
     for (std::size_t t = 0; t < n; ++t) {
         const double rt = ws.rho[ws.perm[t]];
         int b = 0;
@@ -439,37 +673,49 @@ void wake_sums(PointsView v, const double* gamma, double R, double* K_re, double
     }
     for (std::size_t t = n; t < n + k_lanes; ++t) ws.bs[t] = k_shells, ws.terms[t] = 0;
     for (int b = k_shells - 1; b >= first_expanded; --b) {
+        if (start[b] == start[b + 1]) { // empty: no moments to add (64 rows of 49 otherwise)
+            slot[b] = slot[b + 1];
+            continue;
+        }
+        slot[b] = b;
         double* cr = C_re + static_cast<std::size_t>(b) * P;
         double* ci = C_im + static_cast<std::size_t>(b) * P;
+        const double* nr = C_re + static_cast<std::size_t>(slot[b + 1]) * P;
+        const double* ni = C_im + static_cast<std::size_t>(slot[b + 1]) * P;
         // Shell b serves targets t with tau_tk <= min(rho_t rho_max[b], k_tau_max), rho_t <=
         // rho_max[0]: its terms beyond P(that tau) are below the bound for every target.
         const int Pb = term_table(std::min(rho_max[0] * rho_max[b], k_tau_max));
         fn.moments(ws.svr.data(), ws.svi.data(), ws.sg.data(), start[b], start[b + 1], Pb,
                    ws.pr.data(), ws.pi.data(), cr, ci);
         for (std::size_t p = static_cast<std::size_t>(Pb); p < P; ++p) cr[p] = ci[p] = 0;
-        for (std::size_t p = 0; p < P; ++p) cr[p] += cr[P + p], ci[p] += ci[P + p];
+        for (std::size_t p = 0; p < P; ++p) cr[p] += nr[p], ci[p] += ni[p];
     }
-    const ShellView sv{ws.sx.data(),  ws.sy.data(),  ws.sg.data(), ws.swx.data(), ws.swy.data(),
-                       ws.sur.data(), ws.sui.data(), start,        ws.bs.data(),  ws.terms.data(),
-                       C_re,          C_im,          pmax,         1.0 / R,       n};
+    const ShellView sv{ws.sx.data(),  ws.sy.data(),
+                       ws.sg.data(),  ws.swx.data(),
+                       ws.swy.data(), ws.sur.data(),
+                       ws.sui.data(), start,
+                       ws.bs.data(),  ws.terms.data(),
+                       slot,          C_re,
+                       C_im,          pmax,
+                       1.0 / R,       n};
     // The sorted targets past n are copies of vortex 0 whose results are dropped.
     for (std::size_t t = n; t < n + k_lanes; ++t) {
         ws.sx[t] = ws.sx[0], ws.sy[t] = ws.sy[0], ws.sg[t] = 0;
         ws.swx[t] = ws.swx[0], ws.swy[t] = ws.swy[0], ws.sur[t] = 0, ws.sui[t] = 0;
     }
-    const int threads = threads_in > 0 ? threads_in : omp_get_max_threads();
-    // The same threshold as cauchy_sum: from 5e5 pairs.
-    const bool parallel = threads > 1 && nb > 1 && n * n >= 250000;
-    double* row = ws.row.data();
-    double* col = ws.col.data();
     double* tr = ws.t_re.data();
     double* ti = ws.t_im.data();
     const std::size_t ng = (n + k_lanes - 1) / k_lanes;
-#pragma omp parallel num_threads(threads) if (parallel)
-    {
+    if (parallel) {
+#pragma omp parallel num_threads(threads)
+        {
 #pragma omp for schedule(dynamic, 1) nowait
-        for (std::size_t I = 0; I < nb; ++I) fn.task(I, nb, n, B, src, row, col);
+            for (std::size_t I = 0; I < nb; ++I) fn.task(I, nb, n, B, src, row, col);
 #pragma omp for schedule(dynamic, 16)
+            for (std::size_t gi = 0; gi < ng; ++gi) fn.images(sv, gi * k_lanes, tr, ti);
+        }
+    } else { // no parallel region: a team of one costs microseconds (libgomp allocates it)
+        for (std::size_t I = 0; I < nb; ++I) fn.task(I, nb, n, B, src, row, col);
         for (std::size_t gi = 0; gi < ng; ++gi) fn.images(sv, gi * k_lanes, tr, ti);
     }
     for (std::size_t t = 0; t < n; ++t) T_re[ws.perm[t]] = tr[t], T_im[ws.perm[t]] = ti[t];
@@ -493,6 +739,35 @@ void wake_sums(PointsView v, const double* gamma, double R, double* K_re, double
             K_im[j] = r[a_vi * B + k] + (ar * izi + ai * izr);
         }
     }
+}
+
+#define WS_ENTRY(suffix, attr, isa)                                                                \
+    attr void wake_sums_##suffix(PointsView v, const double* gamma, double R, double* K_re,        \
+                                 double* K_im, double* T_re, double* T_im, int threads,            \
+                                 WakeSumsWorkspace& ws) {                                          \
+        wake_sums_body<isa>(v, gamma, R, K_re, K_im, T_re, T_im, threads, ws);                     \
+    }
+WS_ENTRY(v0, , 0)
+WS_ENTRY(v3, WAKESWEEP_TARGET_V3, 1)
+WS_ENTRY(v4, WAKESWEEP_TARGET_V4, 2)
+
+} // namespace
+
+void wake_sums(PointsView v, const double* gamma, double R, double* K_re, double* K_im,
+               double* T_re, double* T_im, int threads_in, WakeSumsWorkspace* ws_in) {
+    const std::size_t n = v.n;
+    if (n == 0) return;
+    WakeSumsWorkspace local;
+    WakeSumsWorkspace& ws = ws_in != nullptr ? *ws_in : local;
+    switch (kernel_isa()) {
+    case KernelIsa::x86_64_v4:
+        return wake_sums_v4(v, gamma, R, K_re, K_im, T_re, T_im, threads_in, ws);
+    case KernelIsa::x86_64_v3:
+        return wake_sums_v3(v, gamma, R, K_re, K_im, T_re, T_im, threads_in, ws);
+    case KernelIsa::baseline:
+        break;
+    }
+    wake_sums_v0(v, gamma, R, K_re, K_im, T_re, T_im, threads_in, ws);
 }
 
 } // namespace wakesweep::model

@@ -31,6 +31,14 @@
 //     P of min(rho_max(all) rho_max(shells >= b), 0.5), a bound on the tau of every pair that
 //     uses them, so far shells cost few terms.
 //     Below 64 vortices every image sum is direct.
+// (F) Small N (below wake_sums_fused_below(), per instruction set: the measured crossover with
+//     the expansions): T shares the pair pass. With H_ij = R^2 - conj(z_i) z_j (Hermitian:
+//     H_ji = conj(H_ij)), T_i = conj(z_i) S_i, S_i = sum_j G_j/H_ij; a pair i < j adds
+//     G_j conj(H_ij)/|H_ij|^2 to S_i and G_i H_ij/|H_ij|^2 to S_j, and the diagonal G_i/H_ii with
+//     H_ii = R^2 - |z_i|^2. One division per unordered pair for both fractions:
+//       q = 1/(|d|^2 |H|^2),  1/|d|^2 = |H|^2 q,  1/|H|^2 = |d|^2 q.
+//     Rounding: |H_ij| >= |z_i||z_j| - R^2, so H loses at most (|z_i||z_j| + R^2)/(|z_i||z_j| - R^2)
+//     ulps (1e3 for two vortices at 1.001 R), within 1e-12 of the terms.
 // clang-format on
 //
 // Pairs with d = 0 (i = j, or coincident vortices) lose their vortex term, as in
@@ -41,7 +49,9 @@
 // column part to its own slot and the slots are added in block order afterwards; each image
 // target (in groups of 8) is summed by one thread, the moments serially in a fixed order; so
 // the result does not depend on the thread count or the schedule (bit-identical).
-// Compiled for each KernelIsa (vortex_sums.hpp); OpenMP over tasks and target groups.
+// Source loops are padded to multiples of 8 with zero-strength sources (no scalar remainder).
+// Compiled for each KernelIsa (vortex_sums.hpp), the setup loops too; OpenMP over tasks and
+// target groups, no parallel region at all for one thread or below 5e5 pairs.
 
 #include "wakesweep/model/vortex_sums.hpp"
 
@@ -73,6 +83,10 @@ class WakeSumsWorkspace {
 
 void wake_sums(PointsView vortices, const double* gamma, double R, double* K_re, double* K_im,
                double* T_re, double* T_im, int threads = 0, WakeSumsWorkspace* ws = nullptr);
+
+// Below this vortex count wake_sums takes the fused pass (F) with the instruction set in use
+// (kernel_isa()): 190 with AVX-512, 110 with AVX2, 80 with the baseline build.
+std::size_t wake_sums_fused_below();
 
 // The `auto` rule of a wake evaluation of n vortices (a free wake): the FMM (two
 // fmm_cauchy_sum calls) from the crossover measured on the development machine with AVX2
