@@ -29,6 +29,12 @@ foreach(isa x86-64-v3 default)
   set_tests_properties(unit/fmm_isa_${isa} PROPERTIES ENVIRONMENT WAKESWEEP_ISA=${isa}
                        LABELS unit)
 endforeach()
+# The same for wake_sums: its fused-pass crossover is per instruction set.
+foreach(isa x86-64-v3 default)
+  add_test(NAME unit/wake_sums_isa_${isa} COMMAND unit_tests "[wake_sums]")
+  set_tests_properties(unit/wake_sums_isa_${isa} PROPERTIES ENVIRONMENT WAKESWEEP_ISA=${isa}
+                       LABELS unit)
+endforeach()
 wakesweep_suite(validation_tests validation)
 wakesweep_suite(engine_tests engine)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/CMakeLists.txt)

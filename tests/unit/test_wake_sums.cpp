@@ -51,6 +51,8 @@ void scales(const Wake& w, std::size_t i, double& sk, double& st) {
     }
 }
 
+Wake ring(std::size_t n, double d0, double d1, unsigned seed);
+
 void check_against_reference(const Wake& w, int threads) {
     const std::size_t n = w.re.size();
     std::vector<double> kr(n), ki(n), tr(n), ti(n), Kr(n), Ki(n), Tr(n), Ti(n);
@@ -69,10 +71,29 @@ void check_against_reference(const Wake& w, int threads) {
 } // namespace
 
 TEST_CASE("wake_sums equals the two reference sums to 1e-12", "[kernel][wake_sums]") {
-    // Sizes about the block size (256) and the group of four, one and several blocks.
-    // 63, 64, 65: about the size from which the image sums use the expansions.
+    // Sizes about the block size (256), the tile of eight and the group of four, one and
+    // several blocks. 63, 64, 65: about the size from which the image sums use the expansions
+    // (k_expand_min; with every instruction set the fused pass runs there now).
     for (std::size_t n : {1u, 2u, 5u, 63u, 64u, 65u, 255u, 256u, 257u, 1000u, 3001u})
         check_against_reference(make_wake(n, 5u + static_cast<unsigned>(n)), 2);
+}
+
+TEST_CASE("wake_sums on both sides of the fused-pass crossover", "[kernel][wake_sums]") {
+    // wake_sums_fused_below() of the instruction set in use (190 / 110 / 80, set by
+    // WAKESWEEP_ISA; ctest runs this file with each): below it T comes from the pair pass
+    // ((F) of wake_sums.hpp), from it on from the expansions. Each side against the reference:
+    // the rolled-up wake, vortices next to the circle (|H| small: the worst rounding of (F)),
+    // and coincident vortices (d = 0 keeps its image term G_j / H_ij).
+    const std::size_t c = wake_sums_fused_below();
+    REQUIRE(c >= 64);
+    for (std::size_t n : {c - 9, c - 1, c, c + 1, c + 8}) {
+        check_against_reference(make_wake(n, 41u + static_cast<unsigned>(n)), 1);
+        check_against_reference(ring(n, 1e-3, 0.5, 42u + static_cast<unsigned>(n)), 1);
+        Wake w = make_wake(n - 2, 43u);
+        for (int k = 0; k < 2; ++k)
+            w.re.push_back(w.re[5]), w.im.push_back(w.im[5]), w.g.push_back(0.2);
+        check_against_reference(w, 1);
+    }
 }
 
 TEST_CASE("wake_sums with more than 32 blocks of 256 (larger blocks)", "[kernel][wake_sums]") {
