@@ -621,14 +621,20 @@ WAKESWEEP_INLINE void wake_sums_body(PointsView v, const double* gamma, double R
     // rho^2 = R^2/|z|^2 and R/|z|^2 per vortex, kept (in the power scratch) for the sorted copy.
     double* m_ = ws.pr.data();
     double* u_ = ws.pi.data();
-    for (std::size_t j = 0; j < n; ++j) {
+    double* rho = ws.rho.data();
+    for (std::size_t j = 0; j < n; ++j) { // vectorised (-fno-math-errno for this file)
         const double x = v.re[j], y = v.im[j], z2 = x * x + y * y;
         const double rho2 = R2 / z2;
         m_[j] = rho2, u_[j] = R / z2;
-        ws.rho[j] = std::sqrt(rho2);
-        ws.shell[j] = static_cast<unsigned char>(rho2 >= 1.0      ? 0
-                                                 : rho2 < 0x1p-62 ? k_shells - 1
-                                                                  : minus_ilogb(rho2));
+        rho[j] = std::sqrt(rho2);
+    }
+    // Shell of each vortex and the largest rho of each shell (exact, from the data).
+    double shell_max[k_shells] = {};
+    for (std::size_t j = 0; j < n; ++j) {
+        const double rho2 = m_[j];
+        const int b = rho2 >= 1.0 ? 0 : rho2 < 0x1p-62 ? k_shells - 1 : minus_ilogb(rho2);
+        ws.shell[j] = static_cast<unsigned char>(b);
+        shell_max[b] = std::max(shell_max[b], rho[j]);
     }
     // Counting sort of the vortices by shell (stable: source order within a shell).
     std::size_t* start = ws.start.data();
@@ -647,14 +653,10 @@ WAKESWEEP_INLINE void wake_sums_body(PointsView v, const double* gamma, double R
         ws.sur[t] = u * x, ws.sui[t] = u * y;  // u = R / conj z
         ws.svr[t] = u * x, ws.svi[t] = -u * y; // v = R / z
     }
-    // Largest rho of the shells b ... (exact, from the data), and the suffix moments (S2).
+    // Largest rho of the shells b ..., and the suffix moments (S2).
     double* rho_max = ws.rho_max.data();
     rho_max[k_shells] = 0;
-    for (int b = k_shells - 1; b >= 0; --b) {
-        double r = rho_max[b + 1];
-        for (std::size_t t = start[b]; t < start[b + 1]; ++t) r = std::max(r, ws.rho[ws.perm[t]]);
-        rho_max[b] = r;
-    }
+    for (int b = k_shells - 1; b >= 0; --b) rho_max[b] = std::max(rho_max[b + 1], shell_max[b]);
     double* C_re = ws.C_re.data();
     double* C_im = ws.C_im.data();
     const std::size_t P = static_cast<std::size_t>(pmax);
