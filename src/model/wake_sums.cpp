@@ -199,8 +199,8 @@ enum : std::size_t { f_vr, f_vi, f_sr, f_si, f_count };
 
 // Guard of |d|^2 in the fused pass: the divisor is (|d|^2 + k_tiny_f) |H|^2, and for d = 0
 // (i = k) it must stay a normal number so that b = (|d|^2 + k_tiny_f) q = 1/|H|^2 keeps full
-// precision: |H|^2 >= (|z|^2 - R^2)^2 is far above 1e-100 for any vortex off the circle. Bit for
-// bit |d|^2 for |d|^2 > 1e-184.
+// precision: |H|^2 >= (|z|^2 - R^2)^2 is far above 1e-100 for any vortex off the circle (and
+// |d|^2 |H|^2 ~ 4 |z|^6 stays finite for |z| < 1e50). Bit for bit |d|^2 for |d|^2 > 1e-184.
 constexpr double k_tiny_f = 1e-200;
 
 // One division for both fractions of a pair: q = 1/(D E), D = |d|^2, E = |H|^2, a = E q = 1/D,
