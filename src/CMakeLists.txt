@@ -29,10 +29,6 @@ add_library(wakesweep_model ${WAKESWEEP_MODEL_SOURCES})
 # recovery of libgcc's __divdc3 (a call each; 0.3 ms of a 1.8-ms evaluation at N = 3000).
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/model/aerodynamics.cpp
                             PROPERTIES COMPILE_OPTIONS -fcx-fortran-rules)
-# wake_sums: the per-vortex square roots of its setup vectorise (no errno to set; its
-# arguments are positive).
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/model/wake_sums.cpp
-                            PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 target_include_directories(wakesweep_model PUBLIC $<BUILD_INTERFACE:${WAKESWEEP_LAYER_ROOT}/model>)
 target_compile_features(wakesweep_model PUBLIC cxx_std_20)
 target_link_libraries(wakesweep_model PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
@@ -41,6 +37,10 @@ if(NOT WAKESWEEP_AVX512)
   # The vortex-sum kernel then has AVX2 and baseline clones only (no AVX-512 code emitted).
   target_compile_definitions(wakesweep_model PRIVATE WAKESWEEP_NO_AVX512=1)
 endif()
+# wake_sums: the per-vortex square roots of its setup vectorise (no errno to set; its
+# arguments are positive).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/model/wake_sums.cpp
+                            PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 
 add_library(wakesweep_study ${WAKESWEEP_STUDY_SOURCES})
 target_include_directories(wakesweep_study PUBLIC $<BUILD_INTERFACE:${WAKESWEEP_LAYER_ROOT}/study>)
