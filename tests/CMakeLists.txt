@@ -29,8 +29,12 @@ foreach(isa x86-64-v3 default)
   set_tests_properties(unit/fmm_isa_${isa} PROPERTIES ENVIRONMENT WAKESWEEP_ISA=${isa}
                        LABELS unit)
 endforeach()
-# The wake evaluator's per-vortex loops (aerodynamics.cpp, per ISA like the sums) the same way.
+# The same for wake_sums (its fused-pass crossover is per instruction set) and for the wake
+# evaluator's per-vortex loops (aerodynamics.cpp, per ISA like the sums).
 foreach(isa x86-64-v3 default)
+  add_test(NAME unit/wake_sums_isa_${isa} COMMAND unit_tests "[wake_sums]")
+  set_tests_properties(unit/wake_sums_isa_${isa} PROPERTIES ENVIRONMENT WAKESWEEP_ISA=${isa}
+                       LABELS unit)
   add_test(NAME unit/wake_eval_isa_${isa} COMMAND unit_tests "[wake_eval],[loads]")
   set_tests_properties(unit/wake_eval_isa_${isa} PROPERTIES ENVIRONMENT WAKESWEEP_ISA=${isa}
                        LABELS unit)
