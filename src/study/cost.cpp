@@ -16,23 +16,26 @@ namespace {
 // Fitted (least squares in relative error) to the CPU time of `wakesweep case` runs on the
 // 2-core AMD EPYC (Zen 5) development machine, 17 Dec 2026, native ISA (AVX-512), one kernel
 // thread (solver.threads 1): the seed section on springs at 23 m/s, dt = 2 ms. The free-wake
-// constants were re-fitted after the expansion-based wake_sums and the per-ISA FMM (10:15 UTC,
-// two nice-19 jobs in the background). Measured [s] (model):
-//   direct, full wake:  500 / 1000 / 3000 steps          0.22 / 0.70 / 9.51         (0.19 / 0.80 / 9.09)
-//   fmm, full wake:     1000 / 4000 steps                1.47 / 21.2                (fitted exactly)
-//   far wake D = 5:     3 / 10 / 20 s (auto, skip 2)     0.45 / 1.38 / 2.65
+// constants were re-fitted at 12:25 UTC (load 1) after the per-ISA per-vortex loops and the
+// small-N wake_sums, to the direct and far-wake runs together (the far wake's 150-300
+// vortices now cost less per vortex than a long full wake's). Measured [s] (model):
+//   direct, full wake:  500 / 1000 / 3000 steps          0.092 / 0.318 / 5.44      (0.062 / 0.312 / 5.29)
+//   far wake D = 5:     3 / 10 / 20 s (auto, skip 2)     0.113 / 0.316 / 0.601     (0.090 / 0.305 / 0.614)
+//   far wake D = 10:    3 / 10 / 20 s (auto, skip 2)     0.180 / 0.599 / 1.203     (0.192 / 0.688 / 1.398)
+//   fmm, full wake:     1000 / 4000 steps                0.82 / 13.9               (0.84 / 13.4; its
+//                                                        per-step part fits below 0: set 0)
 //   flat wake:          1000 / 4000 steps                0.60 / 19.8                (fitted exactly,
-//                                                        before the re-fit)
-// These direct and FMM fits cross at N ~ 3900 vortices (AVX-512); model::wake_fmm_preferred
+//                                                        before the re-fits)
+// These direct and FMM fits cross at N ~ 3200 vortices (AVX-512); model::wake_fmm_preferred
 // switches at 2300 (the AVX2 crossover). `plan` scales all of them by its probe or by
 // finished cases.
 constexpr double k_c0 = 2.0e-3;                 // start-up of a case [s]
 constexpr double k_flat_per_vortex = 7.6e-7;    // per step and vortex, flat wake [s]
 constexpr double k_flat_per_pair = 6.4e-10;     // per step and vortex pair, flat wake [s]
-constexpr double k_per_vortex = 1.39e-6;        // per step and vortex, free wake, direct [s]
-constexpr double k_per_pair = 3.12e-10;         // per step and vortex pair, free wake, direct [s]
-constexpr double k_fmm_per_step = 1.9e-4;       // per step, FMM trees and parallel regions [s]
-constexpr double k_fmm_per_vortex = 2.56e-6;    // per step and vortex, FMM [s]
+constexpr double k_per_vortex = 3.42e-7;        // per step and vortex, free wake, direct [s]
+constexpr double k_per_pair = 4.16e-10;         // per step and vortex pair, free wake, direct [s]
+constexpr double k_fmm_per_step = 0.0;          // per step, FMM trees and parallel regions [s]
+constexpr double k_fmm_per_vortex = 1.68e-6;    // per step and vortex, FMM [s]
 // The far wake's amalgamated part before the sign changes add to it, in D / spacing: the
 // counts of the runs above (n_vortices at the end: 150, 205, 277 at 23 m/s, 353 at 10 m/s;
 // model 156, 208, 283, 347).
