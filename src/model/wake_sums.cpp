@@ -174,6 +174,18 @@ inline std::size_t pair_slot(std::size_t I, std::size_t J, std::size_t nb) {
     return I * nb - I * (I + 1) / 2 + (J - I - 1);
 }
 
+// Block J's row sums (width doubles) plus the column parts of its pairs (I, J), I = 0 ... J-1,
+// in that order (the fixed order that makes the result independent of the threads).
+WAKESWEEP_INLINE double* reduce_block(double* row, const double* col, std::size_t J, std::size_t nb,
+                                      std::size_t width) {
+    double* r = row + J * width;
+    for (std::size_t I = 0; I < J; ++I) {
+        const double* c = col + pair_slot(I, J, nb) * width;
+        for (std::size_t m = 0; m < width; ++m) r[m] += c[m];
+    }
+    return r;
+}
+
 // Task I: its diagonal block, then its pairs with J = I+1 ... in order; G targets per source
 // load.
 template <std::size_t G>
@@ -596,11 +608,7 @@ WAKESWEEP_INLINE void wake_sums_body(PointsView v, const double* gamma, double R
         }
         for (std::size_t J = 0; J < nb; ++J) {
             const std::size_t nJ = std::min(B, n - J * B);
-            double* r = row + J * f_count * B;
-            for (std::size_t I = 0; I < J; ++I) {
-                const double* c = col + pair_slot(I, J, nb) * f_count * B;
-                for (std::size_t m = 0; m < f_count * B; ++m) r[m] += c[m];
-            }
+            const double* r = reduce_block(row, col, J, nb, f_count * B);
             for (std::size_t k = 0; k < nJ; ++k) {
                 const std::size_t j = J * B + k;
                 const double x = v.re[j], y = v.im[j], z2 = x * x + y * y;
@@ -724,11 +732,7 @@ WAKESWEEP_INLINE void wake_sums_body(PointsView v, const double* gamma, double R
     // Block J: its row part, then the column parts of the pairs (I, J), I = 0 ... J-1, in order.
     for (std::size_t J = 0; J < nb; ++J) {
         const std::size_t nJ = std::min(B, n - J * B);
-        double* r = row + J * a_count * B;
-        for (std::size_t I = 0; I < J; ++I) {
-            const double* c = col + pair_slot(I, J, nb) * a_count * B;
-            for (std::size_t m = 0; m < a_count * B; ++m) r[m] += c[m];
-        }
+        const double* r = reduce_block(row, col, J, nb, a_count * B);
         for (std::size_t k = 0; k < nJ; ++k) {
             const std::size_t j = J * B + k;
             const double x = v.re[j], y = v.im[j], z2 = x * x + y * y;
