@@ -490,9 +490,6 @@ struct TermTable {
     }
 };
 
-// Below this many vortices every image sum is direct (the moments would cost more).
-constexpr std::size_t k_expand_min = 64;
-
 // The fused pass (F) below this many vortices, per instruction set: where it and the
 // expansions cost the same (wake_sums alone, one thread, the wake of bench wake_sums/N/1, each
 // build forced with WAKESWEEP_ISA on the AMD EPYC Zen 5 development machine: equal at about 190
@@ -651,7 +648,6 @@ WAKESWEEP_INLINE void wake_sums_body(PointsView v, const double* gamma, double R
     for (int b = 0; b < k_shells; ++b) start[b + 2] += start[b + 1];
     for (std::size_t j = 0; j < n; ++j) ws.perm[start[ws.shell[j] + 1]++] = j;
     // now start[b] = first sorted vortex of shell b, start[k_shells] = n
-    const bool expand = n >= k_expand_min;
     for (std::size_t t = 0; t < n; ++t) {
         const std::size_t j = ws.perm[t];
         const double x = v.re[j], y = v.im[j];
@@ -675,7 +671,6 @@ WAKESWEEP_INLINE void wake_sums_body(PointsView v, const double* gamma, double R
     for (std::size_t t = 0; t < n; ++t) {
         const double rt = ws.rho[ws.perm[t]];
         int b = 0;
-        if (!expand) b = k_shells;
         while (b < k_shells && rt * rho_max[b] > k_tau_max) ++b;
         ws.bs[t] = b;
         ws.terms[t] = b < k_shells ? term_table(rt * rho_max[b]) : 0;

@@ -30,8 +30,6 @@
 //     few in a wake) are summed directly, as the reference does. A shell's moments stop at the
 //     P of min(rho_max(all) rho_max(shells >= b), 0.5), a bound on the tau of every pair that
 //     uses them, so far shells cost few terms.
-//     Below 64 vortices every image sum is direct (unused while every ISA's fused pass (F)
-//     starts above 64).
 // (F) Small N (below wake_sums_fused_below(), per instruction set: the measured crossover with
 //     the expansions): T shares the pair pass. With H_ij = R^2 - conj(z_i) z_j (Hermitian:
 //     H_ji = conj(H_ij)), T_i = conj(z_i) S_i, S_i = sum_j G_j/H_ij; a pair i < j adds
