@@ -410,19 +410,18 @@ double WakeEvaluator::locate(const FlowParams& flow, const PlateKinematics& kin,
     return W;
 }
 
-double WakeEvaluator::kutta_rate_sum(const double* gamma, std::size_t count) const {
+double WakeEvaluator::kutta_rate_sum(const double* gamma, std::size_t count, double R) const {
     // kutta_kappa_rate: 2 Re(R zeta_dot / (R - zeta)^2), (R - zeta)^-2 = (1 / (zeta - R))^2.
     double s = 0.0;
     for (std::size_t j = 0; j < count; ++j) {
         const cplx im(m_imr[j], m_imi[j]);
-        s += gamma[j] * 2.0 * std::real(m_flow_R * cplx(m_zdr[j], m_zdi[j]) * (im * im));
+        s += gamma[j] * 2.0 * std::real(R * cplx(m_zdr[j], m_zdi[j]) * (im * im));
     }
     return s;
 }
 
 void WakeEvaluator::finish(const FlowParams& flow, const PlateKinematics& kin, const Input& in) {
     m_gamma = in.gamma;
-    m_flow_R = flow.R;
     // Local velocities at every vortex (held ones too: the loads need them).
     const std::size_t t0 = in.local_velocities ? 0 : in.n_moving; // first velocity target
     cauchy_sums(flow, in, t0);
@@ -473,8 +472,8 @@ void WakeEvaluator::local_velocities(const FlowParams& flow, const PlateKinemati
     for (std::size_t j = 0; j < t0; ++j) m_lx[j] = u_free.real(), m_lz[j] = u_free.imag();
     const DwBodyTerms body = dw_body_terms(flow, kin);
     const cplx inv_2pi_i = 1.0 / k_2pi_i;
-    const cplx routh_f = R2 * inv_2pi_i; // Gamma / (4 pi i) * 2 R^2
-    const cplx R_over_c = R * (4.0 / flow.chord) * std::polar(1.0, kin.alpha);
+    const cplx routh_f = R2 * inv_2pi_i;         // Gamma / (4 pi i) * 2 R^2
+    const cplx R_over_c = R / kin.map(flow).c(); // 1 / x'(zeta) = (R / c) zeta^2 q
     velocity_loop(VelocityLoop{t0,           n,
                                m_zr.data(),  m_zi.data(),
                                m_izr.data(), m_izi.data(),
@@ -505,10 +504,11 @@ void WakeEvaluator::local_velocities(const FlowParams& flow, const PlateKinemati
 void WakeEvaluator::convection_velocities(const FlowParams& flow, const PlateKinematics& kin,
                                           const Input& in) {
     const std::size_t n = in.n, nm = in.n_moving;
-    const double R = flow.R, inv_R = 1.0 / R;
+    const double R = flow.R;
     const cplx u_free = flow.u_inf * std::polar(1.0, flow.beta);
-    const cplx rot = -k_i * kin.alpha_dot * kin.map(flow).c();
-    const cplx R_over_c = R * (4.0 / flow.chord) * std::polar(1.0, kin.alpha);
+    const ConformalMap map = kin.map(flow);
+    const cplx rot = -k_i * kin.alpha_dot * map.c();
+    const cplx R_over_c = R / map.c(); // 1 / x'(zeta) = (R / c) zeta^2 q
     if (in.flat_wake) {
         std::fill_n(m_ux.begin(), nm, u_free.real()), std::fill_n(m_uz.begin(), nm, u_free.imag());
     } else {
@@ -518,9 +518,8 @@ void WakeEvaluator::convection_velocities(const FlowParams& flow, const PlateKin
                                    m_imr.data(), m_imi.data(), m_ipr.data(), m_ipi.data(),
                                    m_ux.data(), m_uz.data(), R, kin.H_dot, rot, R_over_c,
                                    m_zdr.data(), m_zdi.data()});
-    for (std::size_t j = nm; j < n; ++j) {
-        const cplx pv =
-            kin.H_dot + rot * (cplx(m_zr[j], m_zi[j]) * inv_R + R * cplx(m_izr[j], m_izi[j]));
+    for (std::size_t j = nm; j < n; ++j) { // the held vortices (a few): with the map's formula
+        const cplx pv = map.point_velocity(cplx(m_zr[j], m_zi[j]), kin.H_dot, kin.alpha_dot);
         m_ux[j] = pv.real(), m_uz[j] = pv.imag();
         m_zdr[j] = 0.0, m_zdi[j] = 0.0;
     }

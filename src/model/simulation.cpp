@@ -269,7 +269,7 @@ StageResult Simulation::evaluate(double t, const SectionState& s, double* x, dou
         });
     c.Gamma_n = r.Gamma_n;
     // Rate of the Kutta sum over the convected vortices (independent of accelerations).
-    if (m_stage_kutta) c.kappa_rate_sum = m_eval.kutta_rate_sum(m_g.data(), nf);
+    if (m_stage_kutta) c.kappa_rate_sum = m_eval.kutta_rate_sum(m_g.data(), nf, m_flow.R);
 
     if (m_aeroelastic) solve_accelerations(c, s, kin);
     r.kin = kin;
@@ -423,7 +423,7 @@ std::optional<CaseOutcome> Simulation::stage_failure(double t, const SectionStat
 
 void Simulation::amalgamate_far_wake_at(double t, const SectionState& s) {
     const PlateKinematics k = kinematics(t, s);
-    const cplx te = k.map(m_flow).to_physical(cplx(m_flow.R, 0.0));
+    const cplx te = k.map(m_flow).trailing_edge();
     m_n_free =
         amalgamate_far_wake(m_x.data(), m_z.data(), m_g.data(), m_n_free, te,
                             std::polar(1.0, m_flow.beta), m_flow.chord, m_spec.solver.far_wake);

@@ -182,6 +182,6 @@ TEST_CASE("wake evaluator: velocities, zeta rates, coefficients and Kutta sums e
     CHECK(close(c.dw_te, r.dw_te, std::abs(r.dw_te) + gscale + w.flow.u_inf));
     CHECK(close(c.dw_le, r.dw_le, std::abs(r.dw_le) + gscale + w.flow.u_inf));
     CHECK(W == Approx(o.kutta_sum).margin(tol * std::max(1.0, std::abs(o.kutta_sum)) * gscale));
-    CHECK(eval.kutta_rate_sum(w.g.data(), n - held) ==
+    CHECK(eval.kutta_rate_sum(w.g.data(), n - held, w.flow.R) ==
           Approx(o.kutta_rate).margin(tol * (std::abs(o.kutta_rate) + gscale * o.scale_zd / R)));
 }

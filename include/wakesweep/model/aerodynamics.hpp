@@ -193,8 +193,8 @@ class WakeEvaluator {
     cplx physical(std::size_t j, const ConformalMap& map) const { return map.to_physical(zeta(j)); }
     cplx zeta_rate(std::size_t j) const { return {m_zdr[j], m_zdi[j]}; }
     // sum_j Gamma_j d kappa(zeta_j)/dt over the first `count` vortices (kutta_kappa_rate, from
-    // the stored 1 / (zeta - R): no division).
-    double kutta_rate_sum(const double* gamma, std::size_t count) const;
+    // the stored 1 / (zeta - R): no division); R of the last evaluation.
+    double kutta_rate_sum(const double* gamma, std::size_t count, double R) const;
     VortexArrays arrays(const double* gamma, bool with_local) const;
     // The velocity of the free fluid at arbitrary circle-plane points (no vortex excluded).
     cplx conj_velocity_circle(const FlowParams& flow, const PlateKinematics& kin, cplx zeta) const;
@@ -214,8 +214,7 @@ class WakeEvaluator {
     std::vector<double> m_zdr, m_zdi;           // zeta rates
     WakeCoefficients m_coef;
     const double* m_gamma = nullptr;
-    double m_flow_R = 0.0; // R of the last finish() (kutta_rate_sum)
-    FmmWorkspace m_fmm;    // buffers of the fmm kernel, reused from call to call
+    FmmWorkspace m_fmm; // buffers of the fmm kernel, reused from call to call
     std::vector<std::pair<std::uint64_t, std::uint32_t>> m_cells; // core correction: cell, vortex
     // The parts of finish(): the Cauchy sums K and T (t0: first target of K), the local
     // velocities (Routh-corrected, core, gust), the convection velocities and zeta rates, the
