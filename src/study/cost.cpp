@@ -23,7 +23,7 @@ namespace {
 //   far wake D = 5:     3 / 10 / 20 s (auto, skip 2)     0.113 / 0.316 / 0.601     (0.090 / 0.305 / 0.614)
 //   far wake D = 10:    3 / 10 / 20 s (auto, skip 2)     0.180 / 0.599 / 1.203     (0.192 / 0.688 / 1.398)
 //   fmm, full wake:     1000 / 4000 steps                0.82 / 13.9               (0.84 / 13.4; its
-//                                                        per-step part fits below 0: set 0)
+//                                                        per-step part fits below 0: none)
 //   flat wake:          1000 / 4000 steps                0.60 / 19.8                (fitted exactly,
 //                                                        before the re-fits)
 // These direct and FMM fits cross at N ~ 3200 vortices (AVX-512); model::wake_fmm_preferred
@@ -34,7 +34,6 @@ constexpr double k_flat_per_vortex = 7.6e-7;    // per step and vortex, flat wak
 constexpr double k_flat_per_pair = 6.4e-10;     // per step and vortex pair, flat wake [s]
 constexpr double k_per_vortex = 3.42e-7;        // per step and vortex, free wake, direct [s]
 constexpr double k_per_pair = 4.16e-10;         // per step and vortex pair, free wake, direct [s]
-constexpr double k_fmm_per_step = 0.0;          // per step, FMM trees and parallel regions [s]
 constexpr double k_fmm_per_vortex = 1.68e-6;    // per step and vortex, FMM [s]
 // The far wake's amalgamated part before the sign changes add to it, in D / spacing: the
 // counts of the runs above (n_vortices at the end: 150, 205, 277 at 23 m/s, 353 at 10 m/s;
@@ -63,7 +62,7 @@ bool uses_fmm(const model::CaseSpec& spec, double vortices) {
 double step_cost(const model::CaseSpec& spec, double n, bool fmm) {
     if (spec.solver.wake == model::WakeModel::flat)
         return k_flat_per_vortex * n + k_flat_per_pair * n * n;
-    if (fmm) return k_fmm_per_step + k_fmm_per_vortex * n;
+    if (fmm) return k_fmm_per_vortex * n; // its per-step part fitted below 0 (above)
     return k_per_vortex * n + k_per_pair * n * n;
 }
 

@@ -97,7 +97,7 @@ TEST_CASE("plan cost: a step costs O(N) with the FMM and O(N^2) with the direct 
           "[study][cost]") {
     const model::CaseSpec fmm = record(40.0, 0.0, model::KernelKind::fmm);
     const model::CaseSpec direct = record(40.0, 0.0, model::KernelKind::direct);
-    // Full wake: N = k + 1 after k steps. Doubling N doubles an FMM step (plus its fixed part)
+    // Full wake: N = k + 1 after k steps. Doubling N doubles an FMM step
     // and about quadruples a direct one (at N = 32000, where the pairs outweigh the per-vortex
     // work).
     const double fmm_ratio = step_cost(fmm, 16000.0) / step_cost(fmm, 8000.0);
