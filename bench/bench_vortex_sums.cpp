@@ -390,7 +390,7 @@ const int k_registered = [] {
             ->UseManualTime()
             ->Unit(benchmark::kMillisecond)
             ->Iterations(n > 3000 ? 10 : 30);
-    for (const std::size_t n : {64, 100, 150, 200, 300, 500, 1000})
+    for (const std::size_t n : {64, 100, 150, 200, 250, 300, 400, 500, 1000})
         benchmark::RegisterBenchmark(("wake_sums/" + std::to_string(n) + "/1").c_str(),
                                      [=](benchmark::State& st) { bench_wake_sums(st, n); })
             ->UseManualTime()
