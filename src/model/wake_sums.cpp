@@ -333,24 +333,73 @@ WAKESWEEP_INLINE void task_body_f(std::size_t I, std::size_t nb, std::size_t n, 
 constexpr int k_shells = 64;
 constexpr std::size_t k_lanes = 8; // targets per Horner group (one SIMD register on AVX-512)
 
-// Moments of the sorted vortices [b0, b1) (one shell) for p = 1 ... P (S2 of the header), into
-// c_re/c_im: c_p = sum_k G_k v_k^p, v_k = R / z_k, accumulated in source order (vectorised over
-// sources).
+// Moments c_p = sum_k G_k v_k^p, v_k = R / z_k (S2 of the header), vectorised over p: lane l of
+// chunk m holds c_{8m+l+1}. The sorted vortices [b0, b1) (one shell) are added, in source order,
+// to the running sums acc of the shells after it (so that acc is then the suffix sum of shell
+// b0's row, with no reduction across lanes), `chunks` chunks of k_mlanes terms each (the terms
+// past a shell's P are more than its bound needs, not fewer). Per source the powers v^1 ... v^8
+// by a tree of depth 3, then v^(8m+l+1) = v^(8(m-1)+l+1) v^8. GCC vector types (one AVX-512
+// register, two AVX2 or four SSE2 ones) so that the powers are built in registers (an array
+// of them went through the stack: stalled store forwarding, 60 % of the loop), each of the
+// instruction set's width (one vector of 8 lowered by GCC for AVX2 or SSE2 was 1.7x slower).
+constexpr std::size_t k_mlanes = 8;
+template <std::size_t W>
+struct VecOf; // GCC vector of W doubles (a dependent vector_size is not taken by GCC 12)
+template <>
+struct VecOf<8> {
+    typedef double type __attribute__((vector_size(64)));
+};
+template <>
+struct VecOf<4> {
+    typedef double type __attribute__((vector_size(32)));
+};
+template <>
+struct VecOf<2> {
+    typedef double type __attribute__((vector_size(16)));
+};
+template <std::size_t W> // doubles per register of the instruction set: 8, 4 or 2
 WAKESWEEP_INLINE void shell_moments_body(const double* __restrict vr, const double* __restrict vi,
                                          const double* __restrict g, std::size_t b0, std::size_t b1,
-                                         int P, double* __restrict pr, double* __restrict pi,
-                                         double* __restrict c_re, double* __restrict c_im) {
-    for (std::size_t k = b0; k < b1; ++k) pr[k] = g[k] * vr[k], pi[k] = g[k] * vi[k];
-    for (int p = 0; p < P; ++p) {
-        double sr = 0, si = 0;
-#pragma omp simd reduction(+ : sr, si)
-        for (std::size_t k = b0; k < b1; ++k) {
-            sr += pr[k], si += pi[k];
-            const double nr = pr[k] * vr[k] - pi[k] * vi[k];
-            const double ni = pr[k] * vi[k] + pi[k] * vr[k];
-            pr[k] = nr, pi[k] = ni;
+                                         int chunks, double* __restrict acc_re,
+                                         double* __restrict acc_im) {
+    using V = typename VecOf<W>::type;
+    constexpr std::size_t NV = k_mlanes / W;
+    for (std::size_t k = b0; k < b1; ++k) {
+        double r[k_mlanes], i[k_mlanes]; // v^(l+1)
+        r[0] = vr[k], i[0] = vi[k];
+        r[1] = r[0] * r[0] - i[0] * i[0], i[1] = 2 * r[0] * i[0];
+        r[2] = r[1] * r[0] - i[1] * i[0], i[2] = r[1] * i[0] + i[1] * r[0];
+        r[3] = r[1] * r[1] - i[1] * i[1], i[3] = 2 * r[1] * i[1];
+        r[4] = r[3] * r[0] - i[3] * i[0], i[4] = r[3] * i[0] + i[3] * r[0];
+        r[5] = r[3] * r[1] - i[3] * i[1], i[5] = r[3] * i[1] + i[3] * r[1];
+        r[6] = r[3] * r[2] - i[3] * i[2], i[6] = r[3] * i[2] + i[3] * r[2];
+        r[7] = r[3] * r[3] - i[3] * i[3], i[7] = 2 * r[3] * i[3];
+        const double gk = g[k], r8 = r[7], i8 = i[7];
+        V pr[NV], pi[NV]; // G v^(l+1), W lanes per register
+        for (std::size_t j = 0; j < NV; ++j) {
+            if constexpr (W == 8) {
+                pr[j] = V{r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7]} * gk;
+                pi[j] = V{i[0], i[1], i[2], i[3], i[4], i[5], i[6], i[7]} * gk;
+            } else if constexpr (W == 4) {
+                pr[j] = V{r[4 * j], r[4 * j + 1], r[4 * j + 2], r[4 * j + 3]} * gk;
+                pi[j] = V{i[4 * j], i[4 * j + 1], i[4 * j + 2], i[4 * j + 3]} * gk;
+            } else {
+                pr[j] = V{r[2 * j], r[2 * j + 1]} * gk;
+                pi[j] = V{i[2 * j], i[2 * j + 1]} * gk;
+            }
         }
-        c_re[p] = sr, c_im[p] = si;
+        for (int m = 0; m < chunks; ++m) {
+            double* pa = acc_re + static_cast<std::size_t>(m) * k_mlanes;
+            double* pb = acc_im + static_cast<std::size_t>(m) * k_mlanes;
+            for (std::size_t j = 0; j < NV; ++j) {
+                V ar, ai;
+                std::memcpy(&ar, pa + j * W, sizeof ar), std::memcpy(&ai, pb + j * W, sizeof ai);
+                ar += pr[j], ai += pi[j];
+                std::memcpy(pa + j * W, &ar, sizeof ar), std::memcpy(pb + j * W, &ai, sizeof ai);
+                const V nr = pr[j] * r8 - pi[j] * i8, ni = pr[j] * i8 + pi[j] * r8;
+                pr[j] = nr, pi[j] = ni;
+            }
+        }
     }
 }
 
@@ -363,7 +412,7 @@ struct ShellView {
     const std::size_t* start;        // first sorted vortex of each shell
     const int *bs, *terms;           // per sorted target: first expanded shell, terms
     const int* slot;                 // per shell: its row of C (an empty shell shares the next's)
-    const double *C_re, *C_im;       // suffix moments, pmax per row
+    const double *C_re, *C_im;       // suffix moments, pmax per row (a multiple of k_mlanes)
     int pmax;
     double inv_R;
     std::size_t n; // targets past n (padding of the last group) have no direct part
@@ -431,21 +480,21 @@ struct IsaFns {
     void (*task)(std::size_t, std::size_t, std::size_t, std::size_t, const double*, double*,
                  double*);
     void (*moments)(const double*, const double*, const double*, std::size_t, std::size_t, int,
-                    double*, double*, double*, double*);
+                    double*, double*);
     void (*images)(const ShellView&, std::size_t, double*, double*);
     void (*task_f)(std::size_t, std::size_t, std::size_t, std::size_t, double, const double*,
                    double*, double*);
 };
 
-#define WS_ISA_FNS(suffix, attr, G, GF)                                                            \
+#define WS_ISA_FNS(suffix, attr, G, GF, W)                                                         \
     attr void task_##suffix(std::size_t I, std::size_t nb, std::size_t n, std::size_t B,           \
                             const double* src, double* row, double* col) {                         \
         task_body<G>(I, nb, n, B, src, row, col);                                                  \
     }                                                                                              \
     attr void moments_##suffix(const double* vr, const double* vi, const double* g,                \
-                               std::size_t b0, std::size_t b1, int P, double* pr, double* pi,      \
-                               double* c_re, double* c_im) {                                       \
-        shell_moments_body(vr, vi, g, b0, b1, P, pr, pi, c_re, c_im);                              \
+                               std::size_t b0, std::size_t b1, int chunks, double* acc_re,         \
+                               double* acc_im) {                                                   \
+        shell_moments_body<W>(vr, vi, g, b0, b1, chunks, acc_re, acc_im);                          \
     }                                                                                              \
     attr void images_##suffix(const ShellView& s, std::size_t t0, double* T_re, double* T_im) {    \
         image_group_body(s, t0, T_re, T_im);                                                       \
@@ -458,9 +507,9 @@ struct IsaFns {
 // Four targets per source load in every build (measured: the baseline build with 16 SSE
 // registers spills, yet two or one targets were 10-20 % slower; in the fused pass two or one
 // were no faster either, 2-15 %, at N = 64 ... 300).
-WS_ISA_FNS(v0, , 4, 4)
-WS_ISA_FNS(v3, WAKESWEEP_TARGET_V3, 4, 4)
-WS_ISA_FNS(v4, WAKESWEEP_TARGET_V4, 4, 4)
+WS_ISA_FNS(v0, , 4, 4, 2)
+WS_ISA_FNS(v3, WAKESWEEP_TARGET_V3, 4, 4, 4)
+WS_ISA_FNS(v4, WAKESWEEP_TARGET_V4, 4, 4, 8)
 
 // Terms P(tau) = the fewest with tau^P (1 + tau) / (1 - tau) <= k_eps (S3), tabulated at
 // tau = k_tau_max i / k_ptab, i = 0 ... k_ptab; a target takes the entry at or above its tau.
@@ -547,8 +596,9 @@ void WakeSumsWorkspace::reserve(std::size_t n) {
     for (auto* v : {&sx, &sy, &sg, &swx, &swy, &sur, &sui, &svr, &svi, &pr, &pi, &t_re, &t_im})
         grow(*v, nl);
     grow(rho, n), grow(perm, nl), grow(shell, n), grow(bs, nl), grow(terms, nl);
-    const std::size_t pmax = static_cast<std::size_t>(terms_for(k_tau_max));
-    grow(C_re, (k_shells + 1) * pmax), grow(C_im, (k_shells + 1) * pmax);
+    const std::size_t prow = (static_cast<std::size_t>(terms_for(k_tau_max)) + k_mlanes - 1) /
+                             k_mlanes * k_mlanes; // a row of C: whole chunks
+    grow(C_re, (k_shells + 1) * prow), grow(C_im, (k_shells + 1) * prow);
     grow(start, k_shells + 2), grow(rho_max, k_shells + 1);
     capacity = std::max(capacity, n);
 }
@@ -663,8 +713,11 @@ WAKESWEEP_INLINE void wake_sums_body(PointsView v, const double* gamma, double R
     for (int b = k_shells - 1; b >= 0; --b) rho_max[b] = std::max(rho_max[b + 1], shell_max[b]);
     double* C_re = ws.C_re.data();
     double* C_im = ws.C_im.data();
-    const std::size_t P = static_cast<std::size_t>(pmax);
-    std::fill_n(C_re + k_shells * P, P, 0.0), std::fill_n(C_im + k_shells * P, P, 0.0);
+    // Rows of C: whole chunks of k_mlanes terms (pmax rounded up), the last row (k_shells) zero.
+    const std::size_t P = (static_cast<std::size_t>(pmax) + k_mlanes - 1) / k_mlanes * k_mlanes;
+    double* acc_re = C_re + k_shells * P; // running suffix sums, in the zero row until the end
+    double* acc_im = C_im + k_shells * P;
+    std::fill_n(acc_re, P, 0.0), std::fill_n(acc_im, P, 0.0);
     int first_expanded = k_shells; // the nearest shell any target expands
     int slot[k_shells + 1];        // row of C per shell: an empty shell has its successor's sums
     slot[k_shells] = k_shells;
@@ -678,31 +731,25 @@ WAKESWEEP_INLINE void wake_sums_body(PointsView v, const double* gamma, double R
     }
     for (std::size_t t = n; t < n + k_lanes; ++t) ws.bs[t] = k_shells, ws.terms[t] = 0;
     for (int b = k_shells - 1; b >= first_expanded; --b) {
-        if (start[b] == start[b + 1]) { // empty: no moments to add (64 rows of 49 otherwise)
+        if (start[b] == start[b + 1]) { // empty: no moments to add
             slot[b] = slot[b + 1];
             continue;
         }
-        slot[b] = b;
-        double* cr = C_re + static_cast<std::size_t>(b) * P;
-        double* ci = C_im + static_cast<std::size_t>(b) * P;
-        const double* nr = C_re + static_cast<std::size_t>(slot[b + 1]) * P;
-        const double* ni = C_im + static_cast<std::size_t>(slot[b + 1]) * P;
         // Shell b serves targets t with tau_tk <= min(rho_t rho_max[b], k_tau_max), rho_t <=
         // rho_max[0]: its terms beyond P(that tau) are below the bound for every target.
         const int Pb = term_table(std::min(rho_max[0] * rho_max[b], k_tau_max));
-        fn.moments(ws.svr.data(), ws.svi.data(), ws.sg.data(), start[b], start[b + 1], Pb,
-                   ws.pr.data(), ws.pi.data(), cr, ci);
-        for (std::size_t p = static_cast<std::size_t>(Pb); p < P; ++p) cr[p] = ci[p] = 0;
-        for (std::size_t p = 0; p < P; ++p) cr[p] += nr[p], ci[p] += ni[p];
+        const int chunks = (Pb + static_cast<int>(k_mlanes) - 1) / static_cast<int>(k_mlanes);
+        fn.moments(ws.svr.data(), ws.svi.data(), ws.sg.data(), start[b], start[b + 1], chunks,
+                   acc_re, acc_im);
+        slot[b] = b;
+        std::copy_n(acc_re, P, C_re + static_cast<std::size_t>(b) * P);
+        std::copy_n(acc_im, P, C_im + static_cast<std::size_t>(b) * P);
     }
-    const ShellView sv{ws.sx.data(),  ws.sy.data(),
-                       ws.sg.data(),  ws.swx.data(),
-                       ws.swy.data(), ws.sur.data(),
-                       ws.sui.data(), start,
-                       ws.bs.data(),  ws.terms.data(),
-                       slot,          C_re,
-                       C_im,          pmax,
-                       1.0 / R,       n};
+    std::fill_n(acc_re, P, 0.0), std::fill_n(acc_im, P, 0.0); // row k_shells: zero again
+    const ShellView sv{ws.sx.data(),  ws.sy.data(),        ws.sg.data(),  ws.swx.data(),
+                       ws.swy.data(), ws.sur.data(),       ws.sui.data(), start,
+                       ws.bs.data(),  ws.terms.data(),     slot,          C_re,
+                       C_im,          static_cast<int>(P), 1.0 / R,       n};
     // The sorted targets past n are copies of vortex 0 whose results are dropped.
     for (std::size_t t = n; t < n + k_lanes; ++t) {
         ws.sx[t] = ws.sx[0], ws.sy[t] = ws.sy[0], ws.sg[t] = 0;
