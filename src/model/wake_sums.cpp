@@ -418,47 +418,92 @@ struct ShellView {
     std::size_t n; // targets past n (padding of the last group) have no direct part
 };
 
+template <std::size_t W>
 WAKESWEEP_INLINE void image_group_body(const ShellView& s, std::size_t t0, double* __restrict T_re,
                                        double* __restrict T_im) {
+    using V = typename VecOf<W>::type;
+    constexpr std::size_t NV = k_lanes / W;
     int P = 0;
-    std::size_t off[k_lanes];
-    double sr[k_lanes], si[k_lanes], ur[k_lanes], ui[k_lanes];
+    std::size_t off[k_lanes], ne_max = 0;
+    double sr[k_lanes], si[k_lanes], ur[k_lanes], ui[k_lanes], ne[k_lanes];
     for (std::size_t l = 0; l < k_lanes; ++l) {
         const std::size_t t = t0 + l;
-        // Direct part: the sources of the shells before bs[t] (T).
-        const std::size_t ne = t < s.n ? s.start[s.bs[t]] : 0;
-        const double wx = s.wx[t], wy = s.wy[t];
-        double dr_ = 0, di_ = 0;
-#pragma omp simd reduction(+ : dr_, di_)
-        for (std::size_t k = 0; k < ne; ++k) {
-            const double dr = wx - s.x[k], di = wy - s.y[k];
-            const double q = s.g[k] / (dr * dr + di * di + k_tiny);
-            dr_ += q * dr, di_ -= q * di;
-        }
-        T_re[t] = dr_, T_im[t] = di_;
+        const std::size_t n_direct = t < s.n ? s.start[s.bs[t]] : 0;
+        ne[l] = static_cast<double>(n_direct), ne_max = std::max(ne_max, n_direct);
         P = std::max(P, s.terms[t]);
         off[l] = static_cast<std::size_t>(s.slot[s.bs[t]]) * static_cast<std::size_t>(s.pmax);
         ur[l] = s.ur[t], ui[l] = s.ui[t];
+    }
+    // Direct part: the sources of the shells before bs[t] (T), in source order, the group's
+    // targets in the lanes (a source past a target's count adds an exact zero to it).
+    V wx[NV], wy[NV], nv[NV], dre[NV], dim[NV];
+    for (std::size_t j = 0; j < NV; ++j) {
+        std::memcpy(&wx[j], s.wx + t0 + j * W, sizeof(V));
+        std::memcpy(&wy[j], s.wy + t0 + j * W, sizeof(V));
+        std::memcpy(&nv[j], ne + j * W, sizeof(V));
+        dre[j] = V{} + 0.0, dim[j] = V{} + 0.0;
+    }
+    for (std::size_t k = 0; k < ne_max; ++k) {
+        const double xk = s.x[k], yk = s.y[k], gk = s.g[k], kd = static_cast<double>(k);
+        for (std::size_t j = 0; j < NV; ++j) {
+            const V dr = wx[j] - xk, di = wy[j] - yk;
+            const V g = kd < nv[j] ? V{} + gk : V{} + 0.0;
+            const V q = g / (dr * dr + di * di + k_tiny);
+            dre[j] += q * dr, dim[j] -= q * di;
+        }
+    }
+    for (std::size_t j = 0; j < NV; ++j) {
+        std::memcpy(T_re + t0 + j * W, &dre[j], sizeof(V));
+        std::memcpy(T_im + t0 + j * W, &dim[j], sizeof(V));
     }
     if (P == 0) return;
     // Horner over the group with its largest term count (more terms only lower the remainder).
     bool one_row = true; // the usual case (targets sorted by shell): one row of C, no gathers
     for (std::size_t l = 1; l < k_lanes; ++l) one_row &= off[l] == off[0];
     if (one_row) {
+        // K interleaved Horner chains (K = W / 2, at least 1; 4 registers of chains in every
+        // build: one chain of one AVX-512 register waited on its FMA latency), in y = u^K:
+        // S(u) = sum_r u^r Q_r(y), Q_r(y) = sum_m c_{Km+r} y^m, then Horner in u over r. Up to
+        // K - 1 terms past P from the row (whole chunks of moments: more terms, not fewer).
+        constexpr std::size_t K = W >= 4 ? W / 2 : 1;
         const double* __restrict cr = s.C_re + off[0];
         const double* __restrict ci = s.C_im + off[0];
-        for (std::size_t l = 0; l < k_lanes; ++l) sr[l] = cr[P - 1], si[l] = ci[P - 1];
-        for (int p = P - 2; p >= 0; --p) {
-            const double c_r = cr[p], c_i = ci[p];
-#pragma omp simd
-            for (std::size_t l = 0; l < k_lanes; ++l) {
-                const double nr = c_r + ur[l] * sr[l] - ui[l] * si[l];
-                const double ni = c_i + ur[l] * si[l] + ui[l] * sr[l];
-                sr[l] = nr, si[l] = ni;
+        const std::size_t M = (static_cast<std::size_t>(P) + K - 1) / K;
+        V Ur[NV], Ui[NV], Yr[NV], Yi[NV], Qr[K][NV], Qi[K][NV];
+        for (std::size_t j = 0; j < NV; ++j) {
+            std::memcpy(&Ur[j], ur + j * W, sizeof(V)), std::memcpy(&Ui[j], ui + j * W, sizeof(V));
+            Yr[j] = Ur[j], Yi[j] = Ui[j];
+            for (std::size_t e = 1; e < K; e *= 2) { // y = u^K, K a power of two
+                const V r = Yr[j] * Yr[j] - Yi[j] * Yi[j], i = 2.0 * Yr[j] * Yi[j];
+                Yr[j] = r, Yi[j] = i;
+            }
+            for (std::size_t r = 0; r < K; ++r)
+                Qr[r][j] = V{} + cr[K * (M - 1) + r], Qi[r][j] = V{} + ci[K * (M - 1) + r];
+        }
+        for (std::size_t m = M - 1; m-- > 0;) {
+            for (std::size_t r = 0; r < K; ++r) {
+                const double c_r = cr[K * m + r], c_i = ci[K * m + r];
+                for (std::size_t j = 0; j < NV; ++j) {
+                    const V nr = c_r + Yr[j] * Qr[r][j] - Yi[j] * Qi[r][j];
+                    const V ni = c_i + Yr[j] * Qi[r][j] + Yi[j] * Qr[r][j];
+                    Qr[r][j] = nr, Qi[r][j] = ni;
+                }
             }
         }
-        for (std::size_t l = 0; l < k_lanes; ++l)
-            T_re[t0 + l] -= s.inv_R * sr[l], T_im[t0 + l] -= s.inv_R * si[l];
+        for (std::size_t j = 0; j < NV; ++j) {
+            V Sr = Qr[K - 1][j], Si = Qi[K - 1][j];
+            for (std::size_t r = K - 1; r-- > 0;) {
+                const V nr = Qr[r][j] + Ur[j] * Sr - Ui[j] * Si;
+                const V ni = Qi[r][j] + Ur[j] * Si + Ui[j] * Sr;
+                Sr = nr, Si = ni;
+            }
+            V tr, ti;
+            std::memcpy(&tr, T_re + t0 + j * W, sizeof(V)),
+                std::memcpy(&ti, T_im + t0 + j * W, sizeof(V));
+            tr -= s.inv_R * Sr, ti -= s.inv_R * Si;
+            std::memcpy(T_re + t0 + j * W, &tr, sizeof(V)),
+                std::memcpy(T_im + t0 + j * W, &ti, sizeof(V));
+        }
         return;
     }
     for (std::size_t l = 0; l < k_lanes; ++l)
@@ -497,18 +542,20 @@ struct IsaFns {
         shell_moments_body<W>(vr, vi, g, b0, b1, chunks, acc_re, acc_im);                          \
     }                                                                                              \
     attr void images_##suffix(const ShellView& s, std::size_t t0, double* T_re, double* T_im) {    \
-        image_group_body(s, t0, T_re, T_im);                                                       \
+        image_group_body<W>(s, t0, T_re, T_im);                                                    \
     }                                                                                              \
     attr void task_f_##suffix(std::size_t I, std::size_t nb, std::size_t n, std::size_t B,         \
                               double R2, const double* src, double* row, double* col) {            \
         task_body_f<GF>(I, nb, n, B, R2, src, row, col);                                           \
     }
 
-// Four targets per source load in every build (measured: the baseline build with 16 SSE
-// registers spills, yet two or one targets were 10-20 % slower; in the fused pass two or one
-// were no faster either, 2-15 %, at N = 64 ... 300).
+// Targets per source load in the pair pass: four with AVX-512 and the baseline build, two with
+// AVX2 (measured: the baseline build with 16 SSE registers spills, yet two or one targets were
+// 10-20 % slower there; AVX2 spills its accumulators with four, two were 3 % faster at N =
+// 200-400 on the Zen 5 machine); four in the fused pass (two or one were no faster, 2-15 %, at
+// N = 64 ... 300). Last: the doubles per register (moments and image groups).
 WS_ISA_FNS(v0, , 4, 4, 2)
-WS_ISA_FNS(v3, WAKESWEEP_TARGET_V3, 4, 4, 4)
+WS_ISA_FNS(v3, WAKESWEEP_TARGET_V3, 2, 4, 4)
 WS_ISA_FNS(v4, WAKESWEEP_TARGET_V4, 4, 4, 8)
 
 // Terms P(tau) = the fewest with tau^P (1 + tau) / (1 - tau) <= k_eps (S3), tabulated at
