@@ -55,34 +55,6 @@ enum : std::size_t { a_vr, a_vi, a_count };
 // quotient for |d|^2 > 1e-284, as in vortex_sums.cpp.
 constexpr double k_tiny = 1e-300;
 
-#define WS_PAIR(t)                                                                                 \
-    const double dr##t = x##t - xk, di##t = y##t - yk;                                             \
-    const double a##t = 1.0 / (dr##t * dr##t + (di##t * di##t + k_tiny));
-
-// What source k adds to target t.
-#define WS_ROW(t)                                                                                  \
-    {                                                                                              \
-        const double ga = gk * a##t;                                                               \
-        vr##t += ga * dr##t;                                                                       \
-        vi##t -= ga * di##t;                                                                       \
-    }
-
-// What target t adds to source k (d_kt = -d_tk).
-#define WS_COL(t)                                                                                  \
-    {                                                                                              \
-        const double ga = g##t * a##t;                                                             \
-        cvr -= ga * dr##t;                                                                         \
-        cvi += ga * di##t;                                                                         \
-    }
-
-#define WS_LOAD_TARGET(t)                                                                          \
-    const double x##t = ts[s_x * k_block + i + t], y##t = ts[s_y * k_block + i + t];               \
-    const double g##t = ts[s_g * k_block + i + t];                                                 \
-    double vr##t = 0, vi##t = 0;                                                                   \
-    (void)g##t;
-
-#define WS_STORE_ROW(t) row[a_vr * k_block + i + t] += vr##t, row[a_vi * k_block + i + t] += vi##t;
-
 #define WS_LOAD_SOURCE                                                                             \
     const double xk = ss[s_x * k_block + k], yk = ss[s_y * k_block + k];                           \
     const double gk = ss[s_g * k_block + k];
@@ -102,47 +74,6 @@ std::size_t block_size(std::size_t n) {
 #define WS_LIST4(M) M(0) M(1) M(2) M(3)
 #define WS_LIST2(M) M(0) M(1)
 #define WS_LIST1(M) M(0)
-#define WS_RED1 vr0, vi0
-#define WS_RED2 WS_RED1, vr1, vi1
-#define WS_RED4 WS_RED2, vr2, vi2, vr3, vi3
-
-// Targets i ... i+G-1 against the sources [0, ns) of ss: row parts; with `cols`, the
-// column parts too (the unordered pairs of two blocks).
-#define WS_GROUP(LIST, RED, cols)                                                                  \
-    {                                                                                              \
-        LIST(WS_LOAD_TARGET)                                                                       \
-        WS_PRAGMA(omp simd reduction(+ : RED))                                                     \
-        for (std::size_t k = 0; k < ns; ++k) {                                                     \
-            WS_LOAD_SOURCE                                                                         \
-            LIST(WS_PAIR)                                                                          \
-            LIST(WS_ROW)                                                                           \
-            if constexpr (cols) {                                                                  \
-                double cvr = 0, cvi = 0;                                                           \
-                LIST(WS_COL)                                                                       \
-                c_vr[k] += cvr, c_vi[k] += cvi;                                                    \
-            }                                                                                      \
-        }                                                                                          \
-        LIST(WS_STORE_ROW)                                                                         \
-    }
-
-// The pairs of the targets (nt vortices at ts) and the sources (ns at ss), G targets at a
-// time: row parts added to row; with `cols` (the unordered pairs of blocks I < J), the column
-// parts of the sources added to col, else (a diagonal block, ss = ts) the ordered pairs.
-template <std::size_t G, bool cols>
-WAKESWEEP_INLINE void block_pairs(const double* __restrict ts, std::size_t nt,
-                                  const double* __restrict ss, std::size_t ns, std::size_t k_block,
-                                  double* __restrict row, double* __restrict col) {
-    double* __restrict c_vr = cols ? col + a_vr * k_block : nullptr;
-    double* __restrict c_vi = cols ? col + a_vi * k_block : nullptr;
-    (void)c_vr, (void)c_vi;
-    std::size_t i = 0;
-    if constexpr (G == 4)
-        for (; i + 4 <= nt; i += 4) WS_GROUP(WS_LIST4, WS_RED4, cols)
-    if constexpr (G >= 2)
-        for (; i + 2 <= nt; i += 2) WS_GROUP(WS_LIST2, WS_RED2, cols)
-    for (; i < nt; ++i) WS_GROUP(WS_LIST1, WS_RED1, cols)
-}
-
 // Source counts are padded to a multiple of k_pad (one AVX-512 register) with sources of zero
 // strength at the centre (wake_sums fills them): they add exact zeros to the row parts, their
 // column parts are never read, and the source loops run without a scalar remainder (a
@@ -150,23 +81,6 @@ WAKESWEEP_INLINE void block_pairs(const double* __restrict ts, std::size_t nt,
 constexpr std::size_t k_pad = 8;
 inline std::size_t padded(std::size_t n, std::size_t k_block) {
     return std::min(k_block, (n + k_pad - 1) / k_pad * k_pad);
-}
-
-// The pairs within one block (row zeroed), each unordered pair once, in tiles of k_pad
-// targets: a tile against the vortices after it (both ways: their column parts go to the same
-// row buffer, at other vortices), then the ordered pairs within the tile (i = k adds zero,
-// d = 0); the last nt % k_pad ordered. Sources up to ntp >= nt (padding), so that every source
-// loop but the last has a multiple of k_pad iterations.
-template <std::size_t G>
-WAKESWEEP_INLINE void diag_pairs(const double* __restrict ts, std::size_t nt, std::size_t ntp,
-                                 std::size_t k_block, double* __restrict row) {
-    std::size_t i = 0;
-    for (; i + k_pad <= nt; i += k_pad) {
-        block_pairs<G, true>(ts + i, k_pad, ts + i + k_pad, ntp - i - k_pad, k_block, row + i,
-                             row + i + k_pad);
-        block_pairs<G, false>(ts + i, k_pad, ts + i, k_pad, k_block, row + i, nullptr);
-    }
-    block_pairs<1, false>(ts + i, nt - i, ts + i, ntp - i, k_block, row + i, nullptr);
 }
 
 // Slot of the column part of block pair (I, J > I): row-major over I < J.
@@ -186,23 +100,137 @@ WAKESWEEP_INLINE double* reduce_block(double* row, const double* col, std::size_
     return r;
 }
 
-// Task I: its diagonal block, then its pairs with J = I+1 ... in order; G targets per source
-// load.
-template <std::size_t G>
-WAKESWEEP_INLINE void task_body(std::size_t I, std::size_t nb, std::size_t n, std::size_t B,
-                                const double* src, double* row, double* col) {
-    const std::size_t nI = std::min(B, n - I * B);
-    const double* ts = src + I * s_count * B;
-    double* rI = row + I * a_count * B;
-    std::fill_n(rI, a_count * B, 0.0);
-    diag_pairs<G>(ts, nI, padded(nI, B), B, rI);
-    for (std::size_t J = I + 1; J < nb; ++J) {
-        const std::size_t nJ = padded(std::min(B, n - J * B), B);
-        double* c = col + pair_slot(I, J, nb) * a_count * B;
-        std::fill_n(c, a_count * B, 0.0);
-        block_pairs<G, true>(ts, nI, src + J * s_count * B, nJ, B, rI, c);
+template <std::size_t W>
+struct VecOf; // GCC vector of W doubles (a dependent vector_size is not taken by GCC 12)
+template <>
+struct VecOf<8> {
+    typedef double type __attribute__((vector_size(64)));
+};
+template <>
+struct VecOf<4> {
+    typedef double type __attribute__((vector_size(32)));
+};
+template <>
+struct VecOf<2> {
+    typedef double type __attribute__((vector_size(16)));
+};
+
+// The pair pass in GCC vector types of the instruction set's width W (8, 4, 2 doubles): a group
+// of G targets keeps its row sums in W lanes over all its sources (its own tile, the rest of
+// its block, the blocks after it) and adds them up once; before, each of those source loops
+// was an `omp simd` reduction whose lanes were combined by scalar adds at its end (a quarter
+// of the pair pass at N = 300 with AVX-512).
+template <std::size_t W>
+using Vec = typename VecOf<W>::type;
+
+// Vectors by value only between always-inline functions of one build (-Wpsabi warns of the
+// calling convention of a call that never happens).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"
+template <std::size_t W>
+WAKESWEEP_INLINE Vec<W> load_vec(const double* p) {
+    Vec<W> v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
+
+template <std::size_t W>
+WAKESWEEP_INLINE void store_vec(double* p, Vec<W> v) {
+    std::memcpy(p, &v, sizeof v);
+}
+
+// Sum of the lanes, pairwise (lane l with l + W/2, ...).
+template <std::size_t W>
+WAKESWEEP_INLINE double lane_sum(Vec<W> v) {
+    if constexpr (W == 8) {
+        const double a = (v[0] + v[4]) + (v[2] + v[6]), b = (v[1] + v[5]) + (v[3] + v[7]);
+        return a + b;
+    } else if constexpr (W == 4) {
+        return (v[0] + v[2]) + (v[1] + v[3]);
+    } else {
+        return v[0] + v[1];
     }
 }
+
+// The sources [0, ns) of ss (ns a multiple of W) against the G targets (x, y, g): row sums into
+// vr, vi; with `cols`, the column parts of the sources added to col (a_count parts, stride B).
+template <std::size_t W, std::size_t G, bool cols>
+WAKESWEEP_INLINE void pair_segment(const Vec<W> (&x)[G], const Vec<W> (&y)[G], const Vec<W> (&g)[G],
+                                   Vec<W> (&vr)[G], Vec<W> (&vi)[G], const double* __restrict ss,
+                                   std::size_t ns, std::size_t B, double* __restrict col) {
+    using V = Vec<W>;
+    for (std::size_t k = 0; k < ns; k += W) {
+        const V xk = load_vec<W>(ss + s_x * B + k), yk = load_vec<W>(ss + s_y * B + k);
+        const V gk = load_vec<W>(ss + s_g * B + k);
+        V cvr = V{} + 0.0, cvi = V{} + 0.0;
+#pragma GCC unroll 4
+        for (std::size_t t = 0; t < G; ++t) {
+            const V dr = x[t] - xk, di = y[t] - yk;
+            const V a = 1.0 / (dr * dr + (di * di + k_tiny));
+            const V ga = gk * a;
+            vr[t] += ga * dr;
+            vi[t] -= ga * di;
+            if constexpr (cols) {
+                const V gt = g[t] * a;
+                cvr -= gt * dr;
+                cvi += gt * di;
+            }
+        }
+        if constexpr (cols) {
+            store_vec<W>(col + a_vr * B + k, load_vec<W>(col + a_vr * B + k) + cvr);
+            store_vec<W>(col + a_vi * B + k, load_vec<W>(col + a_vi * B + k) + cvi);
+        }
+    }
+}
+
+// Targets i ... i+G-1 of block I (at ts, nI of them, padded to ntp): the sources from s0 of its
+// own block (ordered pairs up to s1, unordered, with column parts into rI, after it), then
+// every block J > I (column parts into their slots); their row sums added to rI.
+template <std::size_t W, std::size_t G>
+WAKESWEEP_INLINE void pair_group(std::size_t I, std::size_t nb, std::size_t n, std::size_t B,
+                                 const double* src, double* rI, double* col, std::size_t i,
+                                 std::size_t s0, std::size_t s1, std::size_t ntp) {
+    using V = Vec<W>;
+    const double* ts = src + I * s_count * B;
+    V x[G], y[G], g[G], vr[G], vi[G];
+    for (std::size_t t = 0; t < G; ++t) {
+        x[t] = V{} + ts[s_x * B + i + t], y[t] = V{} + ts[s_y * B + i + t];
+        g[t] = V{} + ts[s_g * B + i + t];
+        vr[t] = V{} + 0.0, vi[t] = V{} + 0.0;
+    }
+    pair_segment<W, G, false>(x, y, g, vr, vi, ts + s0, s1 - s0, B, nullptr);
+    if (s1 < ntp) pair_segment<W, G, true>(x, y, g, vr, vi, ts + s1, ntp - s1, B, rI + s1);
+    for (std::size_t J = I + 1; J < nb; ++J) {
+        const std::size_t nJ = padded(std::min(B, n - J * B), B);
+        pair_segment<W, G, true>(x, y, g, vr, vi, src + J * s_count * B, nJ, B,
+                                 col + pair_slot(I, J, nb) * a_count * B);
+    }
+    for (std::size_t t = 0; t < G; ++t) {
+        rI[a_vr * B + i + t] += lane_sum<W>(vr[t]);
+        rI[a_vi * B + i + t] += lane_sum<W>(vi[t]);
+    }
+}
+
+// Task I: the pairs of block I's targets, in tiles of k_pad: a tile's groups against the tile
+// (ordered pairs, i = k adds zero) and the vortices after it; the last nI % k_pad targets one
+// at a time against themselves and the padding (ordered), each then against the blocks after.
+template <std::size_t W, std::size_t G>
+WAKESWEEP_INLINE void task_body_v(std::size_t I, std::size_t nb, std::size_t n, std::size_t B,
+                                  const double* src, double* row, double* col) {
+    const std::size_t nI = std::min(B, n - I * B), ntp = padded(nI, B);
+    double* rI = row + I * a_count * B;
+    std::fill_n(rI, a_count * B, 0.0);
+    for (std::size_t J = I + 1; J < nb; ++J)
+        std::fill_n(col + pair_slot(I, J, nb) * a_count * B, a_count * B, 0.0);
+    std::size_t i = 0;
+    for (; i + k_pad <= nI; i += k_pad)
+        for (std::size_t t = i; t < i + k_pad; t += G)
+            pair_group<W, G>(I, nb, n, B, src, rI, col, t, i, i + k_pad, ntp);
+    for (std::size_t t = i; t < nI; ++t)
+        pair_group<W, 1>(I, nb, n, B, src, rI, col, t, i, ntp, ntp);
+}
+
+#pragma GCC diagnostic pop
 
 // ---- Small N: V and T in one pass over the unordered pairs ((F) of the header). ----
 
@@ -343,20 +371,6 @@ constexpr std::size_t k_lanes = 8; // targets per Horner group (one SIMD registe
 // of them went through the stack: stalled store forwarding, 60 % of the loop), each of the
 // instruction set's width (one vector of 8 lowered by GCC for AVX2 or SSE2 was 1.7x slower).
 constexpr std::size_t k_mlanes = 8;
-template <std::size_t W>
-struct VecOf; // GCC vector of W doubles (a dependent vector_size is not taken by GCC 12)
-template <>
-struct VecOf<8> {
-    typedef double type __attribute__((vector_size(64)));
-};
-template <>
-struct VecOf<4> {
-    typedef double type __attribute__((vector_size(32)));
-};
-template <>
-struct VecOf<2> {
-    typedef double type __attribute__((vector_size(16)));
-};
 template <std::size_t W> // doubles per register of the instruction set: 8, 4 or 2
 WAKESWEEP_INLINE void shell_moments_body(const double* __restrict vr, const double* __restrict vi,
                                          const double* __restrict g, std::size_t b0, std::size_t b1,
@@ -534,7 +548,7 @@ struct IsaFns {
 #define WS_ISA_FNS(suffix, attr, G, GF, W)                                                         \
     attr void task_##suffix(std::size_t I, std::size_t nb, std::size_t n, std::size_t B,           \
                             const double* src, double* row, double* col) {                         \
-        task_body<G>(I, nb, n, B, src, row, col);                                                  \
+        task_body_v<W, G>(I, nb, n, B, src, row, col);                                             \
     }                                                                                              \
     attr void moments_##suffix(const double* vr, const double* vi, const double* g,                \
                                std::size_t b0, std::size_t b1, int chunks, double* acc_re,         \
@@ -555,7 +569,7 @@ struct IsaFns {
 // 200-400 on the Zen 5 machine); four in the fused pass (two or one were no faster, 2-15 %, at
 // N = 64 ... 300). Last: the doubles per register (moments and image groups).
 WS_ISA_FNS(v0, , 4, 4, 2)
-WS_ISA_FNS(v3, WAKESWEEP_TARGET_V3, 2, 4, 4)
+WS_ISA_FNS(v3, WAKESWEEP_TARGET_V3, 4, 4, 4)
 WS_ISA_FNS(v4, WAKESWEEP_TARGET_V4, 4, 4, 8)
 
 // Terms P(tau) = the fewest with tau^P (1 + tau) / (1 - tau) <= k_eps (S3), tabulated at
