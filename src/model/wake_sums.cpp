@@ -601,21 +601,23 @@ struct TermTable {
 };
 
 // The fused pass (F) below this many vortices, per instruction set: where it and the
-// expansions cost the same (wake_sums alone, one thread, the wake of bench wake_sums/N/1, each
-// build forced with WAKESWEEP_ISA on the AMD EPYC Zen 5 development machine: equal at about 190
-// with AVX-512, 110 with AVX2, 80 with the baseline build).
+// expansions cost the same (wake_sums alone, one thread, the wake of bench wake_sums/N/1 at N =
+// 48 ... 112 in steps of 8, both paths forced, each build forced with WAKESWEEP_ISA on the AMD
+// EPYC Zen 5 development machine, 24 Dec 2026: equal at about 90 with AVX-512, 68 with AVX2, 60
+// with the baseline build; 190 / 110 / 80 before the vector pair pass, moments and image
+// groups of the expansion path).
 std::size_t fused_below(KernelIsa isa) {
     switch (isa) {
     case KernelIsa::x86_64_v4:
-        return 190;
+        return 90;
     case KernelIsa::x86_64_v3:
-        return 110;
+        return 70;
     case KernelIsa::baseline:
-        return 80;
+        return 60;
     }
     return 0;
 }
-constexpr std::size_t k_fused_max = 190; // the largest fused_below
+constexpr std::size_t k_fused_max = 90; // the largest fused_below
 
 // -ilogb(x) of a normal x from its exponent bits (ilogb is a library call).
 inline int minus_ilogb(double x) {

@@ -79,13 +79,13 @@ TEST_CASE("wake_sums equals the two reference sums to 1e-12", "[kernel][wake_sum
 }
 
 TEST_CASE("wake_sums on both sides of the fused-pass crossover", "[kernel][wake_sums]") {
-    // wake_sums_fused_below() of the instruction set in use (190 / 110 / 80, set by
+    // wake_sums_fused_below() of the instruction set in use (90 / 70 / 60, set by
     // WAKESWEEP_ISA; ctest runs this file with each): below it T comes from the pair pass
     // ((F) of wake_sums.hpp), from it on from the expansions. Each side against the reference:
     // the rolled-up wake, vortices next to the circle (|H| small: the worst rounding of (F)),
     // and coincident vortices (d = 0 keeps its image term G_j / H_ij).
     const std::size_t c = wake_sums_fused_below();
-    REQUIRE(c >= 64);
+    REQUIRE(c >= 16);
     for (std::size_t n : {c - 9, c - 1, c, c + 1, c + 8}) {
         check_against_reference(make_wake(n, 41u + static_cast<unsigned>(n)), 1);
         check_against_reference(ring(n, 1e-3, 0.5, 42u + static_cast<unsigned>(n)), 1);
@@ -94,6 +94,19 @@ TEST_CASE("wake_sums on both sides of the fused-pass crossover", "[kernel][wake_
             w.re.push_back(w.re[5]), w.im.push_back(w.im[5]), w.g.push_back(0.2);
         check_against_reference(w, 1);
     }
+}
+
+TEST_CASE("wake_sums at every count up to 40 and odd counts of far wakes", "[kernel][wake_sums]") {
+    // The pair pass in tiles of 8 targets and groups of 4 (the last N % 8 one at a time), the
+    // image groups of 8 and the moments in chunks of 8 powers: every remainder, on both sides
+    // of each instruction set's fused-pass crossover (60-90), and the far-wake counts 150-450
+    // with one and two blocks (a second block of 1 ... 193 vortices).
+    for (std::size_t n = 1; n <= 40; ++n)
+        check_against_reference(make_wake(n, 61u + static_cast<unsigned>(n)), 1);
+    for (std::size_t n = 151; n <= 449; n += 2)
+        check_against_reference(make_wake(n, 71u + static_cast<unsigned>(n)), 1);
+    for (std::size_t n : {513u, 523u}) // three blocks, the parallel path (n^2 >= 2.5e5)
+        check_against_reference(make_wake(n, 81u + static_cast<unsigned>(n)), 2);
 }
 
 TEST_CASE("wake_sums with more than 32 blocks of 256 (larger blocks)", "[kernel][wake_sums]") {
@@ -118,18 +131,20 @@ TEST_CASE("wake_sums skips coincident vortices as the reference does", "[kernel]
 }
 
 TEST_CASE("wake_sums is bit-identical for 1, 2 and 3 threads", "[kernel][wake_sums]") {
-    const Wake w = make_wake(2900, 9u); // 12 blocks: the parallel path, uneven tasks
-    const std::size_t n = w.re.size();
-    std::vector<double> a[4], b[4];
-    for (auto* v : {a, b})
-        for (int k = 0; k < 4; ++k) v[k].assign(n, 0.0);
-    wake_sums(w.view(), w.g.data(), k_R, a[0].data(), a[1].data(), a[2].data(), a[3].data(), 1);
-    for (int threads : {2, 3}) {
-        WakeSumsWorkspace ws; // and a reused workspace gives the same
-        for (int rep = 0; rep < 2; ++rep) {
-            wake_sums(w.view(), w.g.data(), k_R, b[0].data(), b[1].data(), b[2].data(), b[3].data(),
-                      threads, &ws);
-            for (int k = 0; k < 4; ++k) REQUIRE(a[k] == b[k]);
+    for (const std::size_t n : {std::size_t{2900}, std::size_t{523}}) {
+        // 12 blocks: the parallel path, uneven tasks; 3 blocks, the last of 11 vortices
+        const Wake w = make_wake(n, 9u);
+        std::vector<double> a[4], b[4];
+        for (auto* v : {a, b})
+            for (int k = 0; k < 4; ++k) v[k].assign(n, 0.0);
+        wake_sums(w.view(), w.g.data(), k_R, a[0].data(), a[1].data(), a[2].data(), a[3].data(), 1);
+        for (int threads : {2, 3}) {
+            WakeSumsWorkspace ws; // and a reused workspace gives the same
+            for (int rep = 0; rep < 2; ++rep) {
+                wake_sums(w.view(), w.g.data(), k_R, b[0].data(), b[1].data(), b[2].data(),
+                          b[3].data(), threads, &ws);
+                for (int k = 0; k < 4; ++k) REQUIRE(a[k] == b[k]);
+            }
         }
     }
 }

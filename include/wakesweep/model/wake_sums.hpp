@@ -84,7 +84,7 @@ void wake_sums(PointsView vortices, const double* gamma, double R, double* K_re,
                double* T_re, double* T_im, int threads = 0, WakeSumsWorkspace* ws = nullptr);
 
 // Below this vortex count wake_sums takes the fused pass (F) with the instruction set in use
-// (kernel_isa()): 190 with AVX-512, 110 with AVX2, 80 with the baseline build.
+// (kernel_isa()): 90 with AVX-512, 70 with AVX2, 60 with the baseline build.
 std::size_t wake_sums_fused_below();
 
 // The `auto` rule of a wake evaluation of n vortices (a free wake): the FMM (two
