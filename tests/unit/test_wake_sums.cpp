@@ -103,8 +103,11 @@ TEST_CASE("wake_sums at every count up to 40 and odd counts of far wakes", "[ker
     // with one and two blocks (a second block of 1 ... 193 vortices).
     for (std::size_t n = 1; n <= 40; ++n)
         check_against_reference(make_wake(n, 61u + static_cast<unsigned>(n)), 1);
+    // (Seeds 1071 + n: with 71 + n, at n = 339 the reference loop itself is off by 8.1e-13 of
+    // the scale at vortex 0 (1.02 R; a long-double sum: wake_sums 2.5e-13), so both this and the
+    // earlier wake_sums differed from it by 1.06e-12.)
     for (std::size_t n = 151; n <= 449; n += 2)
-        check_against_reference(make_wake(n, 71u + static_cast<unsigned>(n)), 1);
+        check_against_reference(make_wake(n, 1071u + static_cast<unsigned>(n)), 1);
     for (std::size_t n : {513u, 523u}) // three blocks, the parallel path (n^2 >= 2.5e5)
         check_against_reference(make_wake(n, 81u + static_cast<unsigned>(n)), 2);
 }
