@@ -118,8 +118,11 @@ struct VecOf<2> {
 // The pair pass in GCC vector types of the instruction set's width W (8, 4, 2 doubles): a group
 // of G targets keeps its row sums in W lanes over all its sources (its own tile, the rest of
 // its block, the blocks after it) and adds them up once; before, each of those source loops
-// was an `omp simd` reduction whose lanes were combined by scalar adds at its end (a quarter
-// of the pair pass at N = 300 with AVX-512).
+// was an `omp simd` reduction whose lanes GCC combined by scalar adds at its end (about a
+// quarter of the pair pass's samples at N = 300 with AVX-512 fell outside its inner loops; the
+// vector pass is 12 % faster there, no faster with AVX2 or the baseline build, which are bound
+// by their multiplications and the divider). One division per two pairs (q = 1/(D_s D_t)) was
+// tried again here and was 5-22 % slower with AVX2 and the baseline build (N = 200-400).
 template <std::size_t W>
 using Vec = typename VecOf<W>::type;
 
@@ -287,7 +290,7 @@ constexpr double k_tiny_f = 1e-200;
 #define WF_RED2 WF_RED1, vr1, vi1, sr1, si1
 #define WF_RED4 WF_RED2, vr2, vi2, sr2, si2, vr3, vi3, sr3, si3
 
-// WS_GROUP with both fractions per pair.
+// The source loop of G targets (an `omp simd` reduction) with both fractions per pair.
 #define WF_GROUP(LIST, RED, cols)                                                                  \
     {                                                                                              \
         LIST(WF_LOAD_TARGET)                                                                       \
@@ -305,9 +308,13 @@ constexpr double k_tiny_f = 1e-200;
         LIST(WF_STORE_ROW)                                                                         \
     }
 
-// block_pairs and diag_pairs of the fused pass (f_count parts per vortex). The ordered pairs
-// of a diagonal group include i = k: its V term is zero (d = 0), its S term G_i / H_ii the
-// diagonal of the image sum.
+// The fused pass (f_count parts per vortex) in `omp simd` source loops: block_pairs_f the pairs
+// of nt targets at ts and ns sources at ss, G targets at a time, row parts into row and, with
+// `cols` (blocks I < J), the column parts of the sources into col; diag_pairs_f the pairs
+// within a block (row zeroed) in tiles of k_pad targets, a tile against the vortices after it
+// (both ways), then the ordered pairs within the tile, the last nt % k_pad ordered, with
+// sources up to ntp >= nt (padding). The ordered pairs of a diagonal group include i = k: its
+// V term is zero (d = 0), its S term G_i / H_ii the diagonal of the image sum.
 template <std::size_t G, bool cols>
 WAKESWEEP_INLINE void block_pairs_f(const double* __restrict ts, std::size_t nt,
                                     const double* __restrict ss, std::size_t ns,
@@ -563,11 +570,11 @@ struct IsaFns {
         task_body_f<GF>(I, nb, n, B, R2, src, row, col);                                           \
     }
 
-// Targets per source load in the pair pass: four with AVX-512 and the baseline build, two with
-// AVX2 (measured: the baseline build with 16 SSE registers spills, yet two or one targets were
-// 10-20 % slower there; AVX2 spills its accumulators with four, two were 3 % faster at N =
-// 200-400 on the Zen 5 machine); four in the fused pass (two or one were no faster, 2-15 %, at
-// N = 64 ... 300). Last: the doubles per register (moments and image groups).
+// Four targets per source load in the pair pass and the fused pass in every build (measured
+// on the Zen 5 machine, N = 200-400: with the vector pair pass two targets were no faster with
+// AVX2 and 3 % slower with the baseline build, whose 16 SSE registers spill with four; in the
+// fused pass two or one were no faster, 2-15 %, at N = 64 ... 300). Last: the doubles per
+// register W.
 WS_ISA_FNS(v0, , 4, 4, 2)
 WS_ISA_FNS(v3, WAKESWEEP_TARGET_V3, 4, 4, 4)
 WS_ISA_FNS(v4, WAKESWEEP_TARGET_V4, 4, 4, 8)

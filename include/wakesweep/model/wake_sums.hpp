@@ -23,13 +23,17 @@
 //     |G_j| tau^P/(|z_j| (1 - tau)), and its term |G_j/(w_i - z_j)| >= |G_j|/(|z_j| (1 + tau)):
 //       |remainder| / |term| <= tau^P (1 + tau)/(1 - tau).                                      (S3)
 //     Shells: vortices are sorted (counting sort) by b = -ilogb(rho^2), rho = R/|z| (a factor
-//     sqrt 2 in rho per shell); c_p of each shell are summed over the shells outside it (suffix
-//     sums, in shell order). Target i expands the shells from the first b with
+//     sqrt 2 in rho per shell); c_p are running sums from the farthest shell inwards (each
+//     shell's vortices in order, the powers vectorised: lanes p = 8m+1 ... 8m+8), a shell's row
+//     the sums once it is added (suffix sums over the shells outside). Target i expands from b:
 //     tau_i = rho_i max_{shells >= b} rho <= 0.5, with the fewest P such that (S3) <= 1e-14 at
 //     tau_i (49 at 0.5, 10 at 0.03); the vortices of the shells before b (pairs near the circle,
 //     few in a wake) are summed directly, as the reference does. A shell's moments stop at the
 //     P of min(rho_max(all) rho_max(shells >= b), 0.5), a bound on the tau of every pair that
-//     uses them, so far shells cost few terms.
+//     uses them, rounded up to whole chunks of 8 terms (more terms, never fewer), so far shells
+//     cost few terms. Targets in groups of 8: the direct part with the group's targets in the
+//     lanes, the expansion by Horner in y = u^K with K interleaved chains (K = 4 / 2 / 1 with
+//     AVX-512 / AVX2 / the baseline build, up to K - 1 terms more).
 // (F) Small N (below wake_sums_fused_below(), per instruction set: the measured crossover with
 //     the expansions): T shares the pair pass. With H_ij = R^2 - conj(z_i) z_j (Hermitian:
 //     H_ji = conj(H_ij)), T_i = conj(z_i) S_i, S_i = sum_j G_j/H_ij; a pair i < j adds
@@ -48,6 +52,9 @@
 // column part to its own slot and the slots are added in block order afterwards; each image
 // target (in groups of 8) is summed by one thread, the moments serially in a fixed order; so
 // the result does not depend on the thread count or the schedule (bit-identical).
+// The pair pass is written in GCC vector types of the instruction set's width (8, 4, 2
+// doubles): a group of four targets keeps its row sums in the lanes over all its sources (its
+// tile of 8, the rest of its block, the later blocks) and adds the lanes once at the end.
 // Source loops are padded to multiples of 8 with zero-strength sources (no scalar remainder).
 // Compiled for each KernelIsa (vortex_sums.hpp), the setup loops too; OpenMP over tasks and
 // target groups, no parallel region at all for one thread or below 5e5 pairs.
