@@ -55,6 +55,36 @@ enum : std::size_t { a_vr, a_vi, a_count };
 // quotient for |d|^2 > 1e-284, as in vortex_sums.cpp.
 constexpr double k_tiny = 1e-300;
 
+// The pair pass of the baseline build: `omp simd` source loops (the vector pass below was 2-4 %
+// slower there, N = 300-400), a row-sum reduction per source loop.
+#define WS_PAIR(t)                                                                                 \
+    const double dr##t = x##t - xk, di##t = y##t - yk;                                             \
+    const double a##t = 1.0 / (dr##t * dr##t + (di##t * di##t + k_tiny));
+
+// What source k adds to target t.
+#define WS_ROW(t)                                                                                  \
+    {                                                                                              \
+        const double ga = gk * a##t;                                                               \
+        vr##t += ga * dr##t;                                                                       \
+        vi##t -= ga * di##t;                                                                       \
+    }
+
+// What target t adds to source k (d_kt = -d_tk).
+#define WS_COL(t)                                                                                  \
+    {                                                                                              \
+        const double ga = g##t * a##t;                                                             \
+        cvr -= ga * dr##t;                                                                         \
+        cvi += ga * di##t;                                                                         \
+    }
+
+#define WS_LOAD_TARGET(t)                                                                          \
+    const double x##t = ts[s_x * k_block + i + t], y##t = ts[s_y * k_block + i + t];               \
+    const double g##t = ts[s_g * k_block + i + t];                                                 \
+    double vr##t = 0, vi##t = 0;                                                                   \
+    (void)g##t;
+
+#define WS_STORE_ROW(t) row[a_vr * k_block + i + t] += vr##t, row[a_vi * k_block + i + t] += vi##t;
+
 #define WS_LOAD_SOURCE                                                                             \
     const double xk = ss[s_x * k_block + k], yk = ss[s_y * k_block + k];                           \
     const double gk = ss[s_g * k_block + k];
@@ -74,6 +104,47 @@ std::size_t block_size(std::size_t n) {
 #define WS_LIST4(M) M(0) M(1) M(2) M(3)
 #define WS_LIST2(M) M(0) M(1)
 #define WS_LIST1(M) M(0)
+#define WS_RED1 vr0, vi0
+#define WS_RED2 WS_RED1, vr1, vi1
+#define WS_RED4 WS_RED2, vr2, vi2, vr3, vi3
+
+// Targets i ... i+G-1 against the sources [0, ns) of ss: row parts; with `cols`, the
+// column parts too (the unordered pairs of two blocks).
+#define WS_GROUP(LIST, RED, cols)                                                                  \
+    {                                                                                              \
+        LIST(WS_LOAD_TARGET)                                                                       \
+        WS_PRAGMA(omp simd reduction(+ : RED))                                                     \
+        for (std::size_t k = 0; k < ns; ++k) {                                                     \
+            WS_LOAD_SOURCE                                                                         \
+            LIST(WS_PAIR)                                                                          \
+            LIST(WS_ROW)                                                                           \
+            if constexpr (cols) {                                                                  \
+                double cvr = 0, cvi = 0;                                                           \
+                LIST(WS_COL)                                                                       \
+                c_vr[k] += cvr, c_vi[k] += cvi;                                                    \
+            }                                                                                      \
+        }                                                                                          \
+        LIST(WS_STORE_ROW)                                                                         \
+    }
+
+// The pairs of the targets (nt vortices at ts) and the sources (ns at ss), G targets at a
+// time: row parts added to row; with `cols` (the unordered pairs of blocks I < J), the column
+// parts of the sources added to col, else (a diagonal block, ss = ts) the ordered pairs.
+template <std::size_t G, bool cols>
+WAKESWEEP_INLINE void block_pairs(const double* __restrict ts, std::size_t nt,
+                                  const double* __restrict ss, std::size_t ns, std::size_t k_block,
+                                  double* __restrict row, double* __restrict col) {
+    double* __restrict c_vr = cols ? col + a_vr * k_block : nullptr;
+    double* __restrict c_vi = cols ? col + a_vi * k_block : nullptr;
+    (void)c_vr, (void)c_vi;
+    std::size_t i = 0;
+    if constexpr (G == 4)
+        for (; i + 4 <= nt; i += 4) WS_GROUP(WS_LIST4, WS_RED4, cols)
+    if constexpr (G >= 2)
+        for (; i + 2 <= nt; i += 2) WS_GROUP(WS_LIST2, WS_RED2, cols)
+    for (; i < nt; ++i) WS_GROUP(WS_LIST1, WS_RED1, cols)
+}
+
 // Source counts are padded to a multiple of k_pad (one AVX-512 register) with sources of zero
 // strength at the centre (wake_sums fills them): they add exact zeros to the row parts, their
 // column parts are never read, and the source loops run without a scalar remainder (a
@@ -86,6 +157,41 @@ inline std::size_t padded(std::size_t n, std::size_t k_block) {
 // Slot of the column part of block pair (I, J > I): row-major over I < J.
 inline std::size_t pair_slot(std::size_t I, std::size_t J, std::size_t nb) {
     return I * nb - I * (I + 1) / 2 + (J - I - 1);
+}
+
+// The pairs within one block (row zeroed), each unordered pair once, in tiles of k_pad
+// targets: a tile against the vortices after it (both ways: their column parts go to the same
+// row buffer, at other vortices), then the ordered pairs within the tile (i = k adds zero,
+// d = 0); the last nt % k_pad ordered. Sources up to ntp >= nt (padding), so that every source
+// loop but the last has a multiple of k_pad iterations.
+template <std::size_t G>
+WAKESWEEP_INLINE void diag_pairs(const double* __restrict ts, std::size_t nt, std::size_t ntp,
+                                 std::size_t k_block, double* __restrict row) {
+    std::size_t i = 0;
+    for (; i + k_pad <= nt; i += k_pad) {
+        block_pairs<G, true>(ts + i, k_pad, ts + i + k_pad, ntp - i - k_pad, k_block, row + i,
+                             row + i + k_pad);
+        block_pairs<G, false>(ts + i, k_pad, ts + i, k_pad, k_block, row + i, nullptr);
+    }
+    block_pairs<1, false>(ts + i, nt - i, ts + i, ntp - i, k_block, row + i, nullptr);
+}
+
+// Task I: its diagonal block, then its pairs with J = I+1 ... in order; G targets per source
+// load.
+template <std::size_t G>
+WAKESWEEP_INLINE void task_body(std::size_t I, std::size_t nb, std::size_t n, std::size_t B,
+                                const double* src, double* row, double* col) {
+    const std::size_t nI = std::min(B, n - I * B);
+    const double* ts = src + I * s_count * B;
+    double* rI = row + I * a_count * B;
+    std::fill_n(rI, a_count * B, 0.0);
+    diag_pairs<G>(ts, nI, padded(nI, B), B, rI);
+    for (std::size_t J = I + 1; J < nb; ++J) {
+        const std::size_t nJ = padded(std::min(B, n - J * B), B);
+        double* c = col + pair_slot(I, J, nb) * a_count * B;
+        std::fill_n(c, a_count * B, 0.0);
+        block_pairs<G, true>(ts, nI, src + J * s_count * B, nJ, B, rI, c);
+    }
 }
 
 // Block J's row sums (width doubles) plus the column parts of its pairs (I, J), I = 0 ... J-1,
@@ -120,8 +226,9 @@ struct VecOf<2> {
 // its block, the blocks after it) and adds them up once; before, each of those source loops
 // was an `omp simd` reduction whose lanes GCC combined by scalar adds at its end (about a
 // quarter of the pair pass's samples at N = 300 with AVX-512 fell outside its inner loops; the
-// vector pass is 12 % faster there, no faster with AVX2 or the baseline build, which are bound
-// by their multiplications and the divider). One division per two pairs (q = 1/(D_s D_t)) was
+// vector pass is 12 % faster there, no faster with AVX2 and 2-4 % slower with the baseline
+// build, which are bound by their multiplications and the divider; the baseline build keeps
+// the `omp simd` pass, task_body). One division per two pairs (q = 1/(D_s D_t)) was
 // tried again here and was 5-22 % slower with AVX2 and the baseline build (N = 200-400).
 template <std::size_t W>
 using Vec = typename VecOf<W>::type;
@@ -552,10 +659,13 @@ struct IsaFns {
                    double*, double*);
 };
 
-#define WS_ISA_FNS(suffix, attr, G, GF, W)                                                         \
+#define WS_ISA_FNS(suffix, attr, G, GF, W, VK)                                                     \
     attr void task_##suffix(std::size_t I, std::size_t nb, std::size_t n, std::size_t B,           \
                             const double* src, double* row, double* col) {                         \
-        task_body_v<W, G>(I, nb, n, B, src, row, col);                                             \
+        if constexpr (VK)                                                                          \
+            task_body_v<W, G>(I, nb, n, B, src, row, col);                                         \
+        else                                                                                       \
+            task_body<G>(I, nb, n, B, src, row, col);                                              \
     }                                                                                              \
     attr void moments_##suffix(const double* vr, const double* vi, const double* g,                \
                                std::size_t b0, std::size_t b1, int chunks, double* acc_re,         \
@@ -573,11 +683,14 @@ struct IsaFns {
 // Four targets per source load in the pair pass and the fused pass in every build (measured
 // on the Zen 5 machine, N = 200-400: with the vector pair pass two targets were no faster with
 // AVX2 and 3 % slower with the baseline build, whose 16 SSE registers spill with four; in the
-// fused pass two or one were no faster, 2-15 %, at N = 64 ... 300). Last: the doubles per
-// register W.
-WS_ISA_FNS(v0, , 4, 4, 2)
-WS_ISA_FNS(v3, WAKESWEEP_TARGET_V3, 4, 4, 4)
-WS_ISA_FNS(v4, WAKESWEEP_TARGET_V4, 4, 4, 8)
+// fused pass two or one were no faster, 2-15 %, at N = 64 ... 300). Then the doubles per
+// register W (moments, image groups, vector pair pass) and whether the pair pass is the vector
+// one (task_body_v: AVX-512, AVX2) or the `omp simd` one (task_body: the baseline build, where
+// the vector pass was 2-4 % slower at N = 300-400, 80 % of the time being the pair pass's
+// multiplications and divisions either way).
+WS_ISA_FNS(v0, , 4, 4, 2, false)
+WS_ISA_FNS(v3, WAKESWEEP_TARGET_V3, 4, 4, 4, true)
+WS_ISA_FNS(v4, WAKESWEEP_TARGET_V4, 4, 4, 8, true)
 
 // Terms P(tau) = the fewest with tau^P (1 + tau) / (1 - tau) <= k_eps (S3), tabulated at
 // tau = k_tau_max i / k_ptab, i = 0 ... k_ptab; a target takes the entry at or above its tau.
