@@ -52,9 +52,10 @@
 // column part to its own slot and the slots are added in block order afterwards; each image
 // target (in groups of 8) is summed by one thread, the moments serially in a fixed order; so
 // the result does not depend on the thread count or the schedule (bit-identical).
-// The pair pass is written in GCC vector types of the instruction set's width (8, 4, 2
-// doubles): a group of four targets keeps its row sums in the lanes over all its sources (its
-// tile of 8, the rest of its block, the later blocks) and adds the lanes once at the end.
+// With AVX-512 and AVX2 the pair pass is written in GCC vector types of the register width (8,
+// 4 doubles): a group of four targets keeps its row sums in the lanes over all its sources (its
+// tile of 8, the rest of its block, the later blocks) and adds the lanes once at the end; the
+// baseline build keeps `omp simd` source loops, one reduction per loop (faster there).
 // Source loops are padded to multiples of 8 with zero-strength sources (no scalar remainder).
 // Compiled for each KernelIsa (vortex_sums.hpp), the setup loops too; OpenMP over tasks and
 // target groups, no parallel region at all for one thread or below 5e5 pairs.
