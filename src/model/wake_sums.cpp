@@ -866,13 +866,11 @@ WAKESWEEP_INLINE void wake_sums_body(PointsView v, const double* gamma, double R
         m_[j] = rho2, u_[j] = R / z2;
         rho[j] = std::sqrt(rho2);
     }
-    // Shell of each vortex and the largest rho of each shell (exact, from the data).
-    double shell_max[k_shells] = {};
+    // Shell of each vortex.
     for (std::size_t j = 0; j < n; ++j) {
         const double rho2 = m_[j];
         const int b = rho2 >= 1.0 ? 0 : rho2 < 0x1p-62 ? k_shells - 1 : minus_ilogb(rho2);
         ws.shell[j] = static_cast<unsigned char>(b);
-        shell_max[b] = std::max(shell_max[b], rho[j]);
     }
     // Counting sort of the vortices by shell (stable: source order within a shell).
     std::size_t* start = ws.start.data();
@@ -881,6 +879,14 @@ WAKESWEEP_INLINE void wake_sums_body(PointsView v, const double* gamma, double R
     for (int b = 0; b < k_shells; ++b) start[b + 2] += start[b + 1];
     for (std::size_t j = 0; j < n; ++j) ws.perm[start[ws.shell[j] + 1]++] = j;
     // now start[b] = first sorted vortex of shell b, start[k_shells] = n
+    // The largest rho of each shell (exact, from the data), over its sorted range (a running
+    // max per vortex in shell_max[b] waited on the store of the one before).
+    double shell_max[k_shells];
+    for (int b = 0; b < k_shells; ++b) {
+        double m = 0;
+        for (std::size_t t = start[b]; t < start[b + 1]; ++t) m = std::max(m, rho[ws.perm[t]]);
+        shell_max[b] = m;
+    }
     for (std::size_t t = 0; t < n; ++t) {
         const std::size_t j = ws.perm[t];
         const double x = v.re[j], y = v.im[j];
@@ -956,18 +962,24 @@ WAKESWEEP_INLINE void wake_sums_body(PointsView v, const double* gamma, double R
     for (std::size_t t = 0; t < n; ++t) T_re[ws.perm[t]] = tr[t], T_im[ws.perm[t]] = ti[t];
     // Block J: its row part, then the column parts of the pairs (I, J), I = 0 ... J-1, in order.
     for (std::size_t J = 0; J < nb; ++J) {
-        const std::size_t nJ = std::min(B, n - J * B);
-        const double* r = reduce_block(row, col, J, nb, a_count * B);
+        const std::size_t nJ = std::min(B, n - J * B), j0 = J * B;
+        const double* __restrict r = reduce_block(row, col, J, nb, a_count * B);
+        const double* __restrict xs = v.re + j0;
+        const double* __restrict ys = v.im + j0;
+        const double* __restrict tre = T_re + j0;
+        const double* __restrict tim = T_im + j0;
+        double* __restrict kre = K_re + j0;
+        double* __restrict kim = K_im + j0;
+#pragma omp simd // (restrict: scalar divisions before, a fifth of this function's time)
         for (std::size_t k = 0; k < nJ; ++k) {
-            const std::size_t j = J * B + k;
-            const double x = v.re[j], y = v.im[j], z2 = x * x + y * y;
+            const double x = xs[k], y = ys[k], z2 = x * x + y * y;
             // (K): K = V + (R^2 conj(T) / z - sum G) / z, 1/z = conj(z) / |z|^2.
             const double izr = x / z2, izi = -y / z2;
-            const double tr_ = T_re[j], ti_ = -T_im[j]; // conj T
+            const double tr_ = tre[k], ti_ = -tim[k]; // conj T
             const double ar = R2 * (tr_ * izr - ti_ * izi) - c0;
             const double ai = R2 * (tr_ * izi + ti_ * izr);
-            K_re[j] = r[a_vr * B + k] + (ar * izr - ai * izi);
-            K_im[j] = r[a_vi * B + k] + (ar * izi + ai * izr);
+            kre[k] = r[a_vr * B + k] + (ar * izr - ai * izi);
+            kim[k] = r[a_vi * B + k] + (ar * izi + ai * izr);
         }
     }
 }
