@@ -245,13 +245,13 @@ WAKESWEEP_INLINE Vec<W> load_vec(const double* p) {
 }
 
 template <std::size_t W>
-WAKESWEEP_INLINE void store_vec(double* p, Vec<W> v) {
+WAKESWEEP_INLINE void store_vec(double* p, const Vec<W>& v) {
     std::memcpy(p, &v, sizeof v);
 }
 
 // Sum of the lanes, pairwise (lane l with l + W/2, ...).
 template <std::size_t W>
-WAKESWEEP_INLINE double lane_sum(Vec<W> v) {
+WAKESWEEP_INLINE double lane_sum(const Vec<W>& v) {
     if constexpr (W == 8) {
         const double a = (v[0] + v[4]) + (v[2] + v[6]), b = (v[1] + v[5]) + (v[3] + v[7]);
         return a + b;
@@ -887,14 +887,27 @@ WAKESWEEP_INLINE void wake_sums_body(PointsView v, const double* gamma, double R
         for (std::size_t t = start[b]; t < start[b + 1]; ++t) m = std::max(m, rho[ws.perm[t]]);
         shell_max[b] = m;
     }
-    for (std::size_t t = 0; t < n; ++t) {
-        const std::size_t j = ws.perm[t];
-        const double x = v.re[j], y = v.im[j];
-        const double m = m_[j], u = u_[j]; // as wake_sums_reference: w = m z
-        ws.sx[t] = x, ws.sy[t] = y, ws.sg[t] = gamma[j];
-        ws.swx[t] = m * x, ws.swy[t] = m * y;
-        ws.sur[t] = u * x, ws.sui[t] = u * y;  // u = R / conj z
-        ws.svr[t] = u * x, ws.svi[t] = -u * y; // v = R / z
+    {
+        const std::size_t* __restrict pm = ws.perm.data();
+        double* __restrict sx = ws.sx.data();
+        double* __restrict sy = ws.sy.data();
+        double* __restrict sg = ws.sg.data();
+        double* __restrict swx = ws.swx.data();
+        double* __restrict swy = ws.swy.data();
+        double* __restrict sur = ws.sur.data();
+        double* __restrict sui = ws.sui.data();
+        double* __restrict svr = ws.svr.data();
+        double* __restrict svi = ws.svi.data();
+#pragma omp simd
+        for (std::size_t t = 0; t < n; ++t) {
+            const std::size_t j = pm[t];
+            const double x = v.re[j], y = v.im[j];
+            const double m = m_[j], u = u_[j]; // as wake_sums_reference: w = m z
+            sx[t] = x, sy[t] = y, sg[t] = gamma[j];
+            swx[t] = m * x, swy[t] = m * y;
+            sur[t] = u * x, sui[t] = u * y;  // u = R / conj z
+            svr[t] = u * x, svi[t] = -u * y; // v = R / z
+        }
     }
     // Largest rho of the shells b ..., and the suffix moments (S2).
     double* rho_max = ws.rho_max.data();
