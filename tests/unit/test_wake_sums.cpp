@@ -72,8 +72,9 @@ void check_against_reference(const Wake& w, int threads) {
 
 TEST_CASE("wake_sums equals the two reference sums to 1e-12", "[kernel][wake_sums]") {
     // Sizes about the block size (256), the tile of eight and the group of four, one and
-    // several blocks. 63, 64, 65: about the size from which the image sums use the expansions
-    // (k_expand_min; with every instruction set the fused pass runs there now).
+    // several blocks. 63, 64, 65: about the size from which the image sums once used the
+    // expansions (k_expand_min, removed); now the fused pass with AVX-512 and AVX2, the
+    // expansions with the baseline build (from 60 on).
     for (std::size_t n : {1u, 2u, 5u, 63u, 64u, 65u, 255u, 256u, 257u, 1000u, 3001u})
         check_against_reference(make_wake(n, 5u + static_cast<unsigned>(n)), 2);
 }
