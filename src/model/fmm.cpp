@@ -719,12 +719,8 @@ void Evaluation::l2p_near(std::size_t a, const Scratch& sc) {
         std::fill(outi + b0, outi + b1, 0.0);
     }
     const PointsView targets{T.x.data() + b0, T.y.data() + b0, b1 - b0};
-    const auto& nr = sc.near;
-    for (std::size_t i = 0; i < nr.size(); i += 2) {
-        const std::uint32_t s0 = nr[i], s1 = nr[i + 1];
-        cauchy_sum_accumulate(targets, {S.x.data() + s0, S.y.data() + s0, s1 - s0}, S.g.data() + s0,
-                              outr + b0, outi + b0);
-    }
+    cauchy_sum_ranges_accumulate(targets, S.x.data(), S.y.data(), S.g.data(), sc.near.data(),
+                                 sc.near.size() / 2, outr + b0, outi + b0);
 }
 
 void Evaluation::down_node(std::size_t a, Scratch& s) {

@@ -20,3 +20,28 @@
 #define WAKESWEEP_TARGET_V4
 #define WAKESWEEP_INLINE inline
 #endif
+
+#include <cstddef>
+
+namespace wakesweep::model::detail {
+
+// GCC vector of W doubles, W = the width of one register of the build (8 AVX-512, 4 AVX2,
+// 2 SSE2): kernels that keep their accumulators in registers across a loop, with no reduction
+// across lanes (GCC 12 takes no dependent vector_size, hence the specialisations). Used only
+// inside always-inline bodies, never passed across a call (that would change the ABI per ISA).
+template <std::size_t W>
+struct VecOf;
+template <>
+struct VecOf<8> {
+    typedef double type __attribute__((vector_size(64)));
+};
+template <>
+struct VecOf<4> {
+    typedef double type __attribute__((vector_size(32)));
+};
+template <>
+struct VecOf<2> {
+    typedef double type __attribute__((vector_size(16)));
+};
+
+} // namespace wakesweep::model::detail

@@ -8,6 +8,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdint>
 #include <random>
 #include <vector>
 
@@ -89,4 +90,54 @@ TEST_CASE("cauchy_sum_accumulate adds to what it is given", "[kernel]") {
         CHECK(std::abs(ar[i] - (rr[i] + 1.5)) <= 1e-12 * scale);
         CHECK(std::abs(ai[i] - (ri[i] - 2.5)) <= 1e-12 * scale);
     }
+}
+
+// The FMM near-field kernel (targets in SIMD lanes, sources of several ranges broadcast): every
+// target count from 1 to 40 (the group remainders of every build: 16 targets per group with
+// AVX-512, 8 otherwise) against the reference over the union of its ranges (empty, length-1 and
+// odd ranges, one target on a source: that term is skipped), 1e-12 of sum |terms| as the model
+// requires; adds to what it is given; and a target's sum does not depend on the group it is in
+// (the first target alone gives the bits it gets among 37). Tagged [fmm]: ctest runs it again
+// with each lower instruction set forced (unit/fmm_isa_*).
+TEST_CASE("cauchy_sum_ranges_accumulate against the reference over its ranges", "[kernel][fmm]") {
+    const Cloud src = cloud(700, 9);
+    const std::vector<std::uint32_t> ranges = {3, 4, 10, 10, 20, 117, 300, 301, 350, 699};
+    // The same sources as one contiguous cloud, for the reference.
+    Cloud used;
+    for (std::size_t k = 0; k < ranges.size(); k += 2)
+        for (std::uint32_t j = ranges[k]; j < ranges[k + 1]; ++j) {
+            used.re.push_back(src.re[j]), used.im.push_back(src.im[j]), used.g.push_back(src.g[j]);
+        }
+    Cloud tgt = cloud(40, 10);
+    tgt.re[5] = src.re[400], tgt.im[5] = src.im[400]; // on a source of the last range
+    std::vector<double> rr(40), ri(40);
+    cauchy_sum_reference(tgt.view(), used.view(), used.g.data(), rr.data(), ri.data());
+    for (std::size_t nt = 1; nt <= 40; ++nt) {
+        std::vector<double> ar(nt, 1.5), ai(nt, -2.5);
+        cauchy_sum_ranges_accumulate({tgt.re.data(), tgt.im.data(), nt}, src.re.data(),
+                                     src.im.data(), src.g.data(), ranges.data(), ranges.size() / 2,
+                                     ar.data(), ai.data());
+        for (std::size_t i = 0; i < nt; ++i) {
+            INFO("targets " << nt << ", target " << i << ", ISA " << cauchy_sum_isa());
+            const double scale = abs_terms(tgt.re[i], tgt.im[i], used) + 2.5;
+            REQUIRE(std::isfinite(ar[i]));
+            REQUIRE(std::abs(ar[i] - (rr[i] + 1.5)) <= 1e-12 * scale);
+            REQUIRE(std::abs(ai[i] - (ri[i] - 2.5)) <= 1e-12 * scale);
+        }
+    }
+    std::vector<double> a1(1, 0.0), b1(1, 0.0), a37(37, 0.0), b37(37, 0.0);
+    cauchy_sum_ranges_accumulate({tgt.re.data(), tgt.im.data(), 1}, src.re.data(), src.im.data(),
+                                 src.g.data(), ranges.data(), ranges.size() / 2, a1.data(),
+                                 b1.data());
+    cauchy_sum_ranges_accumulate({tgt.re.data() + 36, tgt.im.data() + 36, 1}, src.re.data(),
+                                 src.im.data(), src.g.data(), ranges.data(), ranges.size() / 2,
+                                 a37.data() + 36, b37.data() + 36);
+    std::vector<double> c37(37, 0.0), d37(37, 0.0);
+    cauchy_sum_ranges_accumulate({tgt.re.data(), tgt.im.data(), 37}, src.re.data(), src.im.data(),
+                                 src.g.data(), ranges.data(), ranges.size() / 2, c37.data(),
+                                 d37.data());
+    CHECK(a1[0] == c37[0]);
+    CHECK(b1[0] == d37[0]);
+    CHECK(a37[36] == c37[36]);
+    CHECK(b37[36] == d37[36]);
 }

@@ -20,6 +20,7 @@
 #include "wakesweep/model/kernel_kind.hpp"
 
 #include <cstddef>
+#include <cstdint>
 
 namespace wakesweep::model {
 
@@ -52,6 +53,16 @@ void cauchy_sum(PointsView targets, PointsView sources, const double* gamma, dou
 // to acc_re/acc_im, which the caller has initialised.
 void cauchy_sum_accumulate(PointsView targets, PointsView sources, const double* gamma,
                            double* acc_re, double* acc_im);
+
+// The FMM's near field of one leaf: adds to acc_re/acc_im the sums over the source ranges
+// [ranges[2k], ranges[2k+1]) of (src_re, src_im, gamma), k = 0 ... n_ranges - 1. Targets sit
+// in SIMD lanes (a group of them in registers for all ranges), sources are broadcast one at a
+// time: no reduction across lanes and no remainder loop, whatever the range lengths (the
+// near-field ranges are short: 90-300 sources). Each target is summed in source order, so the
+// result does not depend on how the targets are grouped. The build for kernel_isa().
+void cauchy_sum_ranges_accumulate(PointsView targets, const double* src_re, const double* src_im,
+                                  const double* gamma, const std::uint32_t* ranges,
+                                  std::size_t n_ranges, double* acc_re, double* acc_im);
 
 // The dispatch every model sum goes through: reference, direct, fmm, or automatic (the FMM
 // when fmm_preferred(targets.n, sources.n), else the direct sum).
