@@ -146,45 +146,55 @@ void tile_sum(const double* tr, const double* ti, std::size_t nt, const double* 
 
 // ---- The FMM near field: targets in lanes (cauchy_sum_ranges_accumulate). ----
 
-// G targets per group (G / W registers of W lanes): several independent divisions per source,
-// so the divider pipeline stays full.
+// One group of G targets (G / W registers of W lanes) from i0, m <= G of them real: the lanes
+// past them repeat the last target (their results are dropped).
 template <std::size_t W, std::size_t G>
-WAKESWEEP_INLINE void ranges_body(const double* __restrict tx, const double* __restrict ty,
-                                  std::size_t nt, const double* __restrict sx,
-                                  const double* __restrict sy, const double* __restrict g,
-                                  const std::uint32_t* __restrict ranges, std::size_t nr,
-                                  double* __restrict acc_re, double* __restrict acc_im) {
+WAKESWEEP_INLINE void ranges_group(const double* __restrict tx, const double* __restrict ty,
+                                   std::size_t i0, std::size_t m, const double* __restrict sx,
+                                   const double* __restrict sy, const double* __restrict g,
+                                   const std::uint32_t* __restrict ranges, std::size_t nr,
+                                   double* __restrict acc_re, double* __restrict acc_im) {
     using V = typename detail::VecOf<W>::type;
     constexpr std::size_t NV = G / W;
-    for (std::size_t i0 = 0; i0 < nt; i0 += G) {
-        const std::size_t m = std::min(G, nt - i0);
-        // The last group repeats its last target in the lanes past nt (results dropped).
-        double bx[G], by[G];
-        for (std::size_t l = 0; l < G; ++l) {
-            const std::size_t i = i0 + std::min(l, m - 1);
-            bx[l] = tx[i], by[l] = ty[i];
-        }
-        V x[NV], y[NV], ar[NV], ai[NV];
-        for (std::size_t v = 0; v < NV; ++v) {
-            std::memcpy(&x[v], bx + v * W, sizeof(V)), std::memcpy(&y[v], by + v * W, sizeof(V));
-            ar[v] = V{} * 0.0, ai[v] = V{} * 0.0;
-        }
-        for (std::size_t k = 0; k < nr; ++k) {
-            for (std::size_t j = ranges[2 * k]; j < ranges[2 * k + 1]; ++j) {
-                const double xs = sx[j], ys = sy[j], gj = g[j];
-                for (std::size_t v = 0; v < NV; ++v) {
-                    const V dr = x[v] - xs, di = y[v] - ys;
-                    const V q = gj / (dr * dr + di * di + 1e-300); // safe(r2), as tile_sum
-                    ar[v] += q * dr;
-                    ai[v] -= q * di;
-                }
+    double bx[G], by[G];
+    for (std::size_t l = 0; l < G; ++l) {
+        const std::size_t i = i0 + std::min(l, m - 1);
+        bx[l] = tx[i], by[l] = ty[i];
+    }
+    V x[NV], y[NV], ar[NV], ai[NV];
+    for (std::size_t v = 0; v < NV; ++v) {
+        std::memcpy(&x[v], bx + v * W, sizeof(V)), std::memcpy(&y[v], by + v * W, sizeof(V));
+        ar[v] = V{} * 0.0, ai[v] = V{} * 0.0;
+    }
+    for (std::size_t k = 0; k < nr; ++k) {
+        for (std::size_t j = ranges[2 * k]; j < ranges[2 * k + 1]; ++j) {
+            const double xs = sx[j], ys = sy[j], gj = g[j];
+            for (std::size_t v = 0; v < NV; ++v) {
+                const V dr = x[v] - xs, di = y[v] - ys;
+                const V q = gj / (dr * dr + di * di + 1e-300); // safe(r2), as tile_sum
+                ar[v] += q * dr;
+                ai[v] -= q * di;
             }
         }
-        double orr[G], oi[G];
-        for (std::size_t v = 0; v < NV; ++v)
-            std::memcpy(orr + v * W, &ar[v], sizeof(V)), std::memcpy(oi + v * W, &ai[v], sizeof(V));
-        for (std::size_t l = 0; l < m; ++l) acc_re[i0 + l] += orr[l], acc_im[i0 + l] += oi[l];
     }
+    double orr[G], oi[G];
+    for (std::size_t v = 0; v < NV; ++v)
+        std::memcpy(orr + v * W, &ar[v], sizeof(V)), std::memcpy(oi + v * W, &ai[v], sizeof(V));
+    for (std::size_t l = 0; l < m; ++l) acc_re[i0 + l] += orr[l], acc_im[i0 + l] += oi[l];
+}
+
+// Groups of G targets (several independent divisions per source keep the divider busy), the
+// rest one register of W at a time (so a leaf pads fewer than W lanes).
+template <std::size_t W, std::size_t G>
+WAKESWEEP_INLINE void ranges_body(const double* tx, const double* ty, std::size_t nt,
+                                  const double* sx, const double* sy, const double* g,
+                                  const std::uint32_t* ranges, std::size_t nr, double* acc_re,
+                                  double* acc_im) {
+    std::size_t i0 = 0;
+    for (; i0 + G <= nt; i0 += G)
+        ranges_group<W, G>(tx, ty, i0, G, sx, sy, g, ranges, nr, acc_re, acc_im);
+    for (; i0 < nt; i0 += W)
+        ranges_group<W, W>(tx, ty, i0, std::min(W, nt - i0), sx, sy, g, ranges, nr, acc_re, acc_im);
 }
 
 using RangesFn = void (*)(const double*, const double*, std::size_t, const double*, const double*,
@@ -254,13 +264,6 @@ const char* kernel_isa_name(KernelIsa isa) {
 
 const char* cauchy_sum_isa() {
     return kernel_isa_name(kernel_isa());
-}
-
-void cauchy_sum_accumulate(PointsView targets, PointsView sources, const double* gamma,
-                           double* acc_re, double* acc_im) {
-    if (targets.n == 0 || sources.n == 0) return;
-    tile_sum(targets.re, targets.im, targets.n, sources.re, sources.im, gamma, sources.n, acc_re,
-             acc_im);
 }
 
 void cauchy_sum_ranges_accumulate(PointsView targets, const double* src_re, const double* src_im,

@@ -79,19 +79,6 @@ TEST_CASE("tiled direct sum is bit-identical for 1, 2 and 3 threads", "[kernel]"
     CHECK(i1 == i3);
 }
 
-TEST_CASE("cauchy_sum_accumulate adds to what it is given", "[kernel]") {
-    const Cloud src = cloud(3000, 7);
-    const Cloud tgt = cloud(37, 8);
-    std::vector<double> ar(37, 1.5), ai(37, -2.5), rr(37), ri(37);
-    cauchy_sum_accumulate(tgt.view(), src.view(), src.g.data(), ar.data(), ai.data());
-    cauchy_sum_reference(tgt.view(), src.view(), src.g.data(), rr.data(), ri.data());
-    for (std::size_t i = 0; i < 37; ++i) {
-        const double scale = abs_terms(tgt.re[i], tgt.im[i], src) + 2.5;
-        CHECK(std::abs(ar[i] - (rr[i] + 1.5)) <= 1e-12 * scale);
-        CHECK(std::abs(ai[i] - (ri[i] - 2.5)) <= 1e-12 * scale);
-    }
-}
-
 // The FMM near-field kernel (targets in SIMD lanes, sources of several ranges broadcast): every
 // target count from 1 to 40 (the group remainders of every build: 16 targets per group with
 // AVX-512, 8 otherwise) against the reference over the union of its ranges (empty, length-1 and

@@ -49,11 +49,6 @@ void cauchy_sum_reference(PointsView targets, PointsView sources, const double* 
 void cauchy_sum(PointsView targets, PointsView sources, const double* gamma, double* out_re,
                 double* out_im, const KernelOptions& options = {});
 
-// Serial building block of the direct sum (the FMM's near field): adds the sum over `sources`
-// to acc_re/acc_im, which the caller has initialised.
-void cauchy_sum_accumulate(PointsView targets, PointsView sources, const double* gamma,
-                           double* acc_re, double* acc_im);
-
 // The FMM's near field of one leaf: adds to acc_re/acc_im the sums over the source ranges
 // [ranges[2k], ranges[2k+1]) of (src_re, src_im, gamma), k = 0 ... n_ranges - 1. Targets sit
 // in SIMD lanes (a group of them in registers for all ranges), sources are broadcast one at a
