@@ -126,6 +126,7 @@ void visit_schema(CaseSpec& c, V& v) {
     v.real("solver.far_wake.distance", n.far_wake.distance, k_non_negative);
     v.real("solver.far_wake.spacing", n.far_wake.spacing, k_positive);
     v.integer("solver.far_wake.skip", n.far_wake.skip, 0);
+    v.integer("solver.far_wake.max_vortices", n.far_wake.max_vortices, 0);
 
     model::GustSpec& g = c.gust;
     v.choice("gust.type", g.type, k_gust_names);
@@ -560,6 +561,10 @@ Parameters canonical_parameters(const model::CaseSpec& spec) {
     // keeps its id.
     if (spec.solver.far_wake.skip == 0)
         std::erase_if(out, [](const auto& kv) { return kv.first == "solver.far_wake.skip"; });
+    // max_vortices 0 is the spacing law, as before the key existed: such a case keeps its id.
+    if (spec.solver.far_wake.max_vortices == 0)
+        std::erase_if(out,
+                      [](const auto& kv) { return kv.first == "solver.far_wake.max_vortices"; });
     // -0.0 is the same case as 0.0 (to_yaml keeps the sign: a file reads back bit for bit).
     for (auto& kv : out)
         if (kv.second == "-0.0") kv.second = "0.0";

@@ -2,21 +2,94 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace wakesweep::model {
+
+namespace {
+
+// Same sign (a zero circulation has both): the centroid is then a convex combination.
+bool same_sign(double a, double b) {
+    return (a >= 0.0) == (b >= 0.0) || a == 0.0 || b == 0.0;
+}
+
+// The candidate of output vortex j: the nearest earlier vortex of its sign over at most `skip`
+// of the opposite sign (skip 0: the neighbour alone); j itself when there is none.
+std::size_t candidate(const double* gamma, std::size_t j, std::size_t skip) {
+    std::size_t c = j - 1;
+    for (std::size_t k = 0; k < skip && c > 0 && !same_sign(gamma[c], gamma[j]); ++k) --c;
+    return same_sign(gamma[c], gamma[j]) ? c : j;
+}
+
+// Vortex b merged into a: the sum of the circulations at their circulation-weighted centroid.
+void merge_into(double* x, double* z, double* gamma, std::size_t a, double xb, double zb,
+                double gb) {
+    const double ga = gamma[a], g = ga + gb;
+    if (g != 0.0) {
+        x[a] = (ga * x[a] + gb * xb) / g;
+        z[a] = (ga * z[a] + gb * zb) / g;
+    } else { // both zero: no moment to keep
+        x[a] = 0.5 * (x[a] + xb), z[a] = 0.5 * (z[a] + zb);
+    }
+    gamma[a] = g;
+}
+
+// The budget (max_vortices > 0): while more than max_vortices vortices lie beyond D, merge the
+// candidate pair (j, its candidate c, both beyond D) whose merge changes the far field least.
+// Merging a and b at their centroid keeps the zeroth and first moments and changes the second,
+// sum G (z - z0)^2, by G_a G_b / (G_a + G_b) (z_a - z_b)^2, whose velocity at the trailing edge
+// falls like 1 / r^3 (r: from the edge to the centroid): the pair of least
+//   e = |G_a G_b / (G_a + G_b)| |z_a - z_b|^2 / r^3
+// goes first (ties: the older pair). One merge per vortex entering the far part, so O(n) per
+// step.
+std::size_t amalgamate_to_budget(double* x, double* z, double* gamma, std::size_t n,
+                                 std::complex<double> te, std::complex<double> e, double chord,
+                                 const FarWakeSpec& spec) {
+    const double D = spec.distance;
+    const std::size_t skip = static_cast<std::size_t>(std::max(spec.skip, 0));
+    const std::size_t budget = static_cast<std::size_t>(spec.max_vortices);
+    auto beyond = [&](std::size_t j) {
+        return std::real((std::complex<double>(x[j], z[j]) - te) * std::conj(e)) / chord > D;
+    };
+    std::size_t far = 0;
+    for (std::size_t j = 0; j < n; ++j) far += beyond(j) ? 1 : 0;
+    while (far > budget) {
+        std::size_t best = n, best_c = n;
+        double e_best = std::numeric_limits<double>::infinity();
+        for (std::size_t j = 1; j < n; ++j) {
+            if (!beyond(j)) continue;
+            const std::size_t c = candidate(gamma, j, skip);
+            if (c == j || !beyond(c)) continue;
+            const double ga = gamma[c], gb = gamma[j], g = ga + gb;
+            const double dx = x[j] - x[c], dz = z[j] - z[c];
+            const double reduced = g != 0.0 ? std::abs(ga * gb / g) : 0.0;
+            const double cx = g != 0.0 ? (ga * x[c] + gb * x[j]) / g : 0.5 * (x[c] + x[j]);
+            const double cz = g != 0.0 ? (ga * z[c] + gb * z[j]) / g : 0.5 * (z[c] + z[j]);
+            const double r = std::abs(std::complex<double>(cx, cz) - te);
+            const double err = reduced * (dx * dx + dz * dz) / (r * r * r);
+            if (err < e_best) e_best = err, best = j, best_c = c;
+        }
+        if (best == n) break; // no pair of one sign beyond D (e.g. skip 0 across sign changes)
+        merge_into(x, z, gamma, best_c, x[best], z[best], gamma[best]);
+        std::copy(x + best + 1, x + n, x + best);
+        std::copy(z + best + 1, z + n, z + best);
+        std::copy(gamma + best + 1, gamma + n, gamma + best);
+        --n, --far;
+    }
+    return n;
+}
+
+} // namespace
 
 std::size_t amalgamate_far_wake(double* x, double* z, double* gamma, std::size_t n,
                                 std::complex<double> te, std::complex<double> e, double chord,
                                 const FarWakeSpec& spec) {
     if (spec.distance <= 0.0 || n == 0) return n;
+    if (spec.max_vortices > 0) return amalgamate_to_budget(x, z, gamma, n, te, e, chord, spec);
     const double D = spec.distance;
     const std::size_t skip = static_cast<std::size_t>(std::max(spec.skip, 0));
     auto xi_of = [&](double px, double pz) {
         return std::real((std::complex<double>(px, pz) - te) * std::conj(e)) / chord;
-    };
-    // Same sign (a zero circulation has both): the centroid is then a convex combination.
-    auto same_sign = [](double a, double b) {
-        return (a >= 0.0) == (b >= 0.0) || a == 0.0 || b == 0.0;
     };
     std::size_t w = 0; // next output slot
     for (std::size_t j = 0; j < n; ++j) {
@@ -36,14 +109,7 @@ std::size_t amalgamate_far_wake(double* x, double* z, double* gamma, std::size_t
             const double s = spec.spacing * chord * (xm / D) * (xm / D);
             const double dx = xj - x[c], dz = zj - z[c];
             if (xi_c > D && same_sign(gc, gj) && dx * dx + dz * dz < s * s) {
-                const double g = gc + gj;
-                if (g != 0.0) {
-                    x[c] = (gc * x[c] + gj * xj) / g;
-                    z[c] = (gc * z[c] + gj * zj) / g;
-                } else { // both zero: no moment to keep
-                    x[c] = 0.5 * (x[c] + xj), z[c] = 0.5 * (z[c] + zj);
-                }
-                gamma[c] = g;
+                merge_into(x, z, gamma, c, xj, zj, gj);
                 continue;
             }
         }

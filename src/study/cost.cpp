@@ -96,6 +96,8 @@ FarWake far_wake(const model::CaseSpec& spec) {
     const bool bounded = fw.skip > 0;
     w.base = (bounded ? k_far_base_bounded : k_far_base) * fw.distance / fw.spacing;
     w.growth = bounded ? 0.0 : sign_changes_per_second(spec) * dt;
+    if (fw.max_vortices > 0) // every vortex beyond D kept up to the budget, then the budget
+        w.base = fw.max_vortices, w.growth = 0.0;
     // m = base + growth m: every vortex beyond D kept until then (growth < 1: fewer than one
     // sign change per step).
     w.kept = w.growth < 1.0 ? w.base / (1.0 - w.growth) : std::numeric_limits<double>::infinity();

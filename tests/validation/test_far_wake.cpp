@@ -12,6 +12,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -33,7 +34,8 @@ struct Record final : Observer {
     }
 };
 
-CaseSpec seed_case(double u, double far_distance, int skip = FarWakeSpec{}.skip) {
+CaseSpec seed_case(double u, double far_distance, int skip = FarWakeSpec{}.skip,
+                   int max_vortices = 0) {
     CaseSpec c;
     c.section.chord = 1.0, c.section.sigma = 0.1, c.section.mu = 0.05;
     c.section.f_x_hz = 12.5, c.section.f_z_hz = 2.5, c.section.f_alpha_hz = 5.0;
@@ -46,6 +48,7 @@ CaseSpec seed_case(double u, double far_distance, int skip = FarWakeSpec{}.skip)
     c.solver.kernel = KernelKind::automatic;
     c.solver.far_wake.distance = far_distance;
     c.solver.far_wake.skip = skip;
+    c.solver.far_wake.max_vortices = max_vortices;
     c.output.wake_every = 0;
     return c;
 }
@@ -267,4 +270,114 @@ TEST_CASE("far wake: the vortex count of an oscillating aeroelastic record stays
     }
     CHECK(grew[0] > 15);
     CHECK(grew[1] <= 10);
+}
+
+// The vortex budget (max_vortices > 0, far_wake.hpp): the same 1-s records as the first test
+// with the long-record setting of docs/numerics.md (distance 3, 160 vortices beyond it; 20-s
+// records against the full wake there: loads within 3.4e-5 RMS). Tolerances from the issue as
+// above (measured here: see the INFO line); Kelvin to round-off.
+TEST_CASE("far wake with a vortex budget: loads and decay rate of the full wake, Kelvin",
+          "[validation][far_wake]") {
+    for (const double u : {20.0, 25.0}) {
+        Record full, far;
+        Simulation(seed_case(u, 0.0)).run(full);
+        Simulation(seed_case(u, 3.0, 2, 160)).run(far);
+        INFO("u = " << u << " m/s, vortices " << full.n_vortices << " -> " << far.n_vortices
+                    << ", RMS error Fn " << rms_ratio(full.Fn, far.Fn) << ", M "
+                    << rms_ratio(full.M, far.M));
+        REQUIRE(far.t.size() == full.t.size());
+        CHECK(far.n_vortices < full.n_vortices / 2);
+        CHECK(rms_ratio(full.Fn, far.Fn) < 1e-3);
+        CHECK(rms_ratio(full.M, far.M) < 1e-3);
+        // and within 1e-5 (measured 2.6e-7 and 6.2e-7): a regression in the merge choice shows
+        // long before the issue's tolerance is reached
+        CHECK(rms_ratio(full.Fn, far.Fn) < 1e-5);
+        CHECK(rms_ratio(full.M, far.M) < 1e-5);
+        CHECK(std::abs(growth_rate(full) - growth_rate(far)) < 0.005);
+        CHECK(std::abs(far.Gamma_b + far.wake_sum) <= 1e-13 * far.wake_abs);
+    }
+}
+
+// The budget's amalgamation: every pass keeps sum G and sum G z of a mixed-sign street to
+// round-off (exact conservation, 1e-14 of sum |G| and sum |G| |z|) and merges no opposite
+// signs; after one pass at most M vortices are left beyond the distance; and the pair merged
+// first is the one of least far-field change e = |G_a G_b / (G_a + G_b)| |d|^2 / r^3 (three
+// equal pairs at 10, 20 and 40 chords: the farthest goes).
+TEST_CASE("far-wake budget: moments kept, at most M beyond the distance, least change first",
+          "[far_wake]") {
+    FarWakeSpec spec;
+    spec.distance = 3.0, spec.skip = 2, spec.max_vortices = 160;
+    auto beyond = [&](const std::vector<double>& x, std::size_t m) {
+        std::size_t k = 0;
+        for (std::size_t j = 0; j < m; ++j) k += x[j] - 0.5 > spec.distance ? 1 : 0;
+        return k;
+    };
+    SECTION("a mixed-sign street") {
+        std::vector<double> x, z, g;
+        street(3000, 60.5, 1.0, x, z, g);
+        std::size_t m = x.size();
+        for (int pass = 0; pass < 3; ++pass) {
+            const Moments a = moments(x, z, g, m);
+            std::size_t pos = 0;
+            for (std::size_t j = 0; j < m; ++j) pos += g[j] >= 0.0 ? 1 : 0;
+            m = amalgamate_far_wake(x.data(), z.data(), g.data(), m, {0.5, 0.0}, {1.0, 0.0}, 1.0,
+                                    spec);
+            const Moments b = moments(x, z, g, m);
+            CHECK(std::abs(b.G - a.G) <= 1e-14 * a.absG);
+            CHECK(std::abs(b.Gx - a.Gx) <= 1e-14 * a.absGr);
+            CHECK(std::abs(b.Gz - a.Gz) <= 1e-14 * a.absGr);
+            CHECK(beyond(x, m) == 160);
+            // a merge of one sign only: both signs keep vortices, none changed sign
+            std::size_t pos_after = 0;
+            for (std::size_t j = 0; j < m; ++j) pos_after += g[j] >= 0.0 ? 1 : 0;
+            CHECK(pos_after > 0);
+            CHECK(pos_after < m);
+            CHECK(pos_after <= pos);
+        }
+    }
+    SECTION("the least change goes first") {
+        // oldest first, one sign: pairs 0.5 chords apart at 40 chords (e = G/2 0.25 / 40^3 =
+        // 3.9e-6 G), 0.4 apart at 20 (2e-5 G) and 0.1 apart at 10 (1e-5 G): the far pair goes,
+        // though it is the widest (a 1/r weight would take the pair at 10 chords, none at all
+        // the closest pair, also at 10)
+        std::vector<double> x = {40.75, 40.25, 20.7, 20.3, 10.55, 10.45};
+        std::vector<double> z(6, 0.0), g(6, 1e-3);
+        spec.max_vortices = 5;
+        const std::size_t m =
+            amalgamate_far_wake(x.data(), z.data(), g.data(), 6, {0.5, 0.0}, {1.0, 0.0}, 1.0, spec);
+        REQUIRE(m == 5);
+        CHECK(x[0] == Approx(40.5).margin(1e-12)); // the pair at 40 chords, merged
+        CHECK(g[0] == Approx(2e-3).margin(1e-18));
+        CHECK(x[1] == 20.7);
+        CHECK(x[4] == 10.45);
+    }
+}
+
+// A record with the budget keeps a constant count once the wake is M steps past the distance
+// (reference: the spacing law's count, which still grows after its fill, docs/numerics.md):
+// 23 m/s, 6 s, distance 3, 160 vortices: from 1 s on the count varies by at most 2 (the
+// near part's count changes with the local convection speed).
+TEST_CASE("far wake with a vortex budget: the count is constant after the fill",
+          "[validation][far_wake]") {
+    struct Count final : Observer {
+        std::vector<double> t;
+        std::vector<std::int64_t> n;
+        void history(const HistorySample& s) override {
+            t.push_back(s.time), n.push_back(s.n_vortices);
+        }
+        void wake(const WakeSnapshot&) override {}
+    };
+    CaseSpec c = seed_case(23.0, 3.0, 2, 160);
+    c.solver.t_end = 6.0, c.solver.kernel = KernelKind::direct;
+    Count count;
+    Simulation(c).run(count);
+    REQUIRE(count.t.back() > 5.99);
+    std::int64_t lo = count.n.back(), hi = lo;
+    for (std::size_t k = 0; k < count.t.size(); ++k)
+        if (count.t[k] >= 1.0) lo = std::min(lo, count.n[k]), hi = std::max(hi, count.n[k]);
+    // near part: 3 chords / (23 m/s x 2 ms) = 65 vortices
+    INFO("vortices from 1 s: " << lo << " ... " << hi);
+    CHECK(hi - lo <= 2);
+    CHECK(hi <= 65 + 160 + 2);
+    CHECK(lo >= 65 + 160 - 2);
 }

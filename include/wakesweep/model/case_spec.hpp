@@ -121,6 +121,11 @@ struct FarWakeSpec {
     // shedding order, over vortices of the opposite sign (the rows of an oscillating wake merge
     // within each row, which bounds its count); 0 = neighbours only (the method before).
     int skip = 2;
+    // > 0: instead of the spacing law, the vortices beyond `distance` are held to at most this
+    // many by merging, each step, the candidate pair whose merge changes the far field least
+    // (far_wake.hpp): the count stops growing once the wake is this many vortices past the
+    // distance. 0 = the spacing law.
+    int max_vortices = 0;
 };
 
 struct SolverSpec {

@@ -16,6 +16,17 @@
 // skip > 0 the two rows of the vortex street merge within each row once s exceeds the
 // wavelength, and the count is bounded (docs/numerics.md). The order of the vortices in
 // storage is kept; with skip > 0 it need not be their order along the stream.
+//
+// With max_vortices = M > 0 the spacing law gives way to a budget: after every step, while
+// more than M vortices lie beyond the distance, the candidate pair (a vortex beyond it and its
+// candidate as above, also beyond it) whose merge changes the far field least is merged, the
+// same centroid merge. The merge keeps the zeroth and first moments and changes the second,
+// sum G (z - z0)^2, by G_a G_b / (G_a + G_b) (z_a - z_b)^2, whose velocity at the trailing
+// edge falls like 1/r^3, so the pair of least
+//   e = |G_a G_b / (G_a + G_b)| |z_a - z_b|^2 / r^3      (r: trailing edge to the centroid)
+// goes first. The count beyond the distance then grows by one a step until it is M and stays
+// there: the cost per step is constant once the wake is M steps past the distance
+// (docs/numerics.md, "A vortex budget").
 
 #include "wakesweep/model/case_spec.hpp"
 
