@@ -11,7 +11,8 @@
 //   long_record/<T>s/far_wake_<D>/1   an aeroelastic record of T = 3, 10, 20 s at dt = 2 ms
 //                                     near flutter, full wake (D = 0) or far wake at D = 5 or
 //                                     10 chords
-//                                     (default solver.far_wake.skip; _skip0: neighbours only)
+//                                     (default solver.far_wake.skip; _skip0: neighbours only);
+//                                     far_wake_3_budget160: distance 3, max_vortices 160
 // kind = direct, fmm (fmm_tolerance 1e-10) or auto. Counters from the best iteration;
 // step_cpu_seconds is the largest CPU time of the team's threads (see bench_vortex_sums.cpp),
 // case_cpu_seconds the process CPU time of the case (all threads).
@@ -221,7 +222,7 @@ void bench_long_case(benchmark::State& state, KernelKind kind, int threads) {
 // 5 Hz) about alpha_e = 0 at 23 m/s (just below its flutter speed), 0.5 deg pitch
 // perturbation, dt = 2 ms, kernel auto, far wake at `distance` chords (0 = full wake).
 void bench_long_record(benchmark::State& state, double t_end, double distance,
-                       int skip = FarWakeSpec{}.skip) {
+                       int skip = FarWakeSpec{}.skip, int max_vortices = 0) {
     CaseSpec spec;
     spec.section.sigma = 0.1, spec.section.mu = 0.05;
     spec.section.f_x_hz = 12.5, spec.section.f_z_hz = 2.5, spec.section.f_alpha_hz = 5.0;
@@ -236,6 +237,7 @@ void bench_long_record(benchmark::State& state, double t_end, double distance,
     spec.solver.threads = 1;
     spec.solver.far_wake.distance = distance;
     spec.solver.far_wake.skip = skip;
+    spec.solver.far_wake.max_vortices = max_vortices;
     spec.output.wake_every = 0;
     time_runs(state, spec);
 }
@@ -257,6 +259,14 @@ const int k_registered = [] {
             "long_record/" + std::to_string(static_cast<int>(t_end)) + "s/far_wake_5_skip0/1";
         benchmark::RegisterBenchmark(
             name.c_str(), [=](benchmark::State& s) { bench_long_record(s, t_end, 5.0, 0); })
+            ->UseManualTime()
+            ->Unit(benchmark::kSecond)
+            ->Iterations(1);
+        const std::string budget =
+            "long_record/" + std::to_string(static_cast<int>(t_end)) + "s/far_wake_3_budget160/1";
+        benchmark::RegisterBenchmark(
+            budget.c_str(),
+            [=](benchmark::State& s) { bench_long_record(s, t_end, 3.0, FarWakeSpec{}.skip, 160); })
             ->UseManualTime()
             ->Unit(benchmark::kSecond)
             ->Iterations(1);

@@ -101,6 +101,7 @@ void check_same(const CaseSpec& a, const CaseSpec& b) {
     check_same(a.solver.far_wake.distance, b.solver.far_wake.distance, "solver.far_wake.distance");
     check_same(a.solver.far_wake.spacing, b.solver.far_wake.spacing, "solver.far_wake.spacing");
     CHECK(a.solver.far_wake.skip == b.solver.far_wake.skip);
+    CHECK(a.solver.far_wake.max_vortices == b.solver.far_wake.max_vortices);
     CHECK(a.solver.threads == b.solver.threads);
     CHECK(a.gust.type == b.gust.type);
     check_same(a.gust.amplitude, b.gust.amplitude, "gust.amplitude");
@@ -141,7 +142,7 @@ CaseSpec full_case() {
     c.solver.kernel = model::KernelKind::reference;
     c.solver.fmm_tolerance = 1.0e-8;
     c.solver.threads = 2;
-    c.solver.far_wake = {8.0, 0.2, 1};
+    c.solver.far_wake = {8.0, 0.2, 1, 40};
     c.gust = {model::GustType::harmonic, 0.3, 4.5, 1.25};
     c.output.history_every = 5;
     c.output.wake_every = 0;
@@ -294,6 +295,7 @@ TEST_CASE("to_yaml of the default case is the canonical text", "[io][config]") {
                                  "    distance: 0.0\n"
                                  "    spacing: 0.1\n"
                                  "    skip: 2\n"
+                                 "    max_vortices: 0\n"
                                  "output:\n"
                                  "  history_every: 1\n"
                                  "  wake_every: 100\n";
@@ -340,10 +342,10 @@ TEST_CASE("parse_case(to_yaml(s)) reproduces s bit for bit", "[io][config]") {
 TEST_CASE("flatten, canonical_parameters and the key list agree with the schema", "[io][config]") {
     const io::Parameters flat = io::flatten(full_case());
     const std::vector<std::string>& keys = io::case_keys();
-    // 17 section + 3 flow + 15 motion + 14 solver + 4 gust + 2 output keys (the schema in
+    // 17 section + 3 flow + 15 motion + 15 solver + 4 gust + 2 output keys (the schema in
     // config.hpp); a case without a gust flattens without the gust keys.
-    REQUIRE(keys.size() == 55);
-    CHECK(io::flatten(CaseSpec{}).size() == 51);
+    REQUIRE(keys.size() == 56);
+    CHECK(io::flatten(CaseSpec{}).size() == 52);
     REQUIRE(flat.size() == keys.size());
     for (std::size_t i = 0; i < keys.size(); ++i) CHECK(flat[i].first == keys[i]);
     CHECK(flat.front() == std::pair<std::string, std::string>{"section.chord", "0.5"});
@@ -378,6 +380,18 @@ TEST_CASE("flatten, canonical_parameters and the key list agree with the schema"
     CHECK(io::canonical_parameters(other) == canon);
     other.section.chord = 0.25;
     CHECK(io::canonical_parameters(other) != canon);
+    // The far wake's budget at 0 (the spacing law) is the case from before the key: not in the
+    // id; a budget is.
+    const auto has_budget = [](const CaseSpec& c) {
+        const io::Parameters p = io::canonical_parameters(c);
+        return std::any_of(p.begin(), p.end(), [](const auto& kv) {
+            return kv.first == "solver.far_wake.max_vortices";
+        });
+    };
+    CaseSpec law = full_case();
+    law.solver.far_wake.max_vortices = 0;
+    CHECK_FALSE(has_budget(law));
+    CHECK(has_budget(full_case()));
 }
 
 TEST_CASE("is_case_key and closest_case_key", "[io][config]") {

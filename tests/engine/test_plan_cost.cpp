@@ -71,6 +71,16 @@ TEST_CASE("plan cost: the far wake's vortex count follows the program's", "[stud
           study::expected_vortices(neighbours, 5000.0) + 30.0);
     CHECK(study::expected_vortices(record(3.0, 0.0, model::KernelKind::automatic), 1500.0) ==
           1501.0);
+    // A vortex budget (max_vortices): the vortices within D plus M (the program's count at 3 s:
+    // 65 + 160 + 1 for D = 3, M = 160), the same at 10 and 20 s.
+    model::CaseSpec budget = record(3.0, 3.0, model::KernelKind::automatic);
+    budget.solver.far_wake.max_vortices = 160;
+    LastCount last_b;
+    REQUIRE(model::Simulation(budget).run(last_b).status == model::CaseStatus::completed);
+    const double expected_b = study::expected_vortices(budget, 1500.0);
+    INFO("budget: program " << last_b.n_vortices << ", model " << expected_b);
+    CHECK(expected_b == Approx(static_cast<double>(last_b.n_vortices)).epsilon(0.02));
+    CHECK(study::expected_vortices(budget, 10000.0) == expected_b);
 }
 
 TEST_CASE("plan cost: a far-wake case costs far less than the full wake and grows about "

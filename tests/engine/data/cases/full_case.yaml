@@ -27,7 +27,7 @@ solver:
   kernel: reference
   fmm_tolerance: 1.0e-8
   threads: 2
-  far_wake: {distance: 8.0, spacing: 0.2, skip: 1}
+  far_wake: {distance: 8.0, spacing: 0.2, skip: 1, max_vortices: 40}
 motion:
   type: aeroelastic
   free: [alpha, z]
