@@ -11,8 +11,8 @@
 # supercritical spring: no cycle below it). Group bifurcation of study.h5 has the describing
 # function's amplitude beside (linear_lco_amplitude_deg).
 # Expected (oracle, flat wake): 2.768 deg at 3.702 Hz at 24.584 m/s, 4.448 deg at 3.826 Hz at
-# 26.002 m/s. The wake beyond 10 chords is amalgamated (solver.far_wake, docs/numerics.md): a
-# branch runs hundreds of seconds. Long: not in the default run or CI.
+# 26.002 m/s. The wake beyond 3 chords is held to 160 vortices (solver.far_wake, docs/numerics.md,
+# "A vortex budget"): a branch runs hundreds of seconds. Long: not in the default run or CI.
 study: {name: lco_cubic, description: "cubic pitch spring: bifurcation map over the speed, up and down, free and flat wake"}
 base:
   section:
@@ -28,7 +28,7 @@ base:
   motion:
     type: aeroelastic
     free: [z, alpha]
-  solver: {dt: 2.0e-3, t_end: 8.0, kernel: auto, far_wake: {distance: 10.0}}  # t_end: set by the map
+  solver: {dt: 2.0e-3, t_end: 8.0, kernel: auto, far_wake: {distance: 3.0, max_vortices: 160}}  # t_end: set by the map
   output: {history_every: 1, wake_every: 0}
 sweep:
   grid:

@@ -8,8 +8,8 @@
 # +-delta / (1 - (U/U_D)^2)). The amplitude is proportional to delta for linear aerodynamics;
 # the describing function's prediction is beside it (linear_lco_amplitude_deg).
 # Expected at 0.7 U_F = 16.547 m/s (oracle, flat wake): A = 2.842 delta at 3.0018 Hz.
-# The wake beyond 10 chords is amalgamated (solver.far_wake, docs/numerics.md): a branch runs
-# hundreds of seconds. Long: not in the default run or CI.
+# The wake beyond 3 chords is held to 160 vortices (solver.far_wake, docs/numerics.md, "A vortex
+# budget"): a branch runs hundreds of seconds. Long: not in the default run or CI.
 study: {name: lco_freeplay, description: "pitch freeplay: bifurcation map over the speed, for two gaps, free and flat wake"}
 base:
   section:
@@ -25,7 +25,7 @@ base:
   motion:
     type: aeroelastic
     free: [z, alpha]
-  solver: {dt: 3.0e-3, t_end: 8.0, kernel: auto, far_wake: {distance: 10.0}}  # t_end: set by the map
+  solver: {dt: 3.0e-3, t_end: 8.0, kernel: auto, far_wake: {distance: 3.0, max_vortices: 160}}  # t_end: set by the map
   output: {history_every: 1, wake_every: 0}
 sweep:
   grid:
