@@ -206,20 +206,7 @@ WAKESWEEP_INLINE double* reduce_block(double* row, const double* col, std::size_
     return r;
 }
 
-template <std::size_t W>
-struct VecOf; // GCC vector of W doubles (a dependent vector_size is not taken by GCC 12)
-template <>
-struct VecOf<8> {
-    typedef double type __attribute__((vector_size(64)));
-};
-template <>
-struct VecOf<4> {
-    typedef double type __attribute__((vector_size(32)));
-};
-template <>
-struct VecOf<2> {
-    typedef double type __attribute__((vector_size(16)));
-};
+using detail::VecOf; // kernel_targets.hpp
 
 // The pair pass in GCC vector types of the instruction set's width W (8, 4, 2 doubles): a group
 // of G targets keeps its row sums in W lanes over all its sources (its own tile, the rest of
