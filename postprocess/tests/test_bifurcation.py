@@ -67,3 +67,28 @@ def test_report_includes_the_map(bifurcation_study, tmp_path):
     from wakesweep.report import write_report
     write_report(bifurcation_study, tmp_path / "report")
     assert (tmp_path / "report" / "bifurcation.png").exists()
+
+
+def test_two_points_with_as_many_branches_and_steps(tmp_path):
+    """Two points, two branches, two steps: the coordinate variables ``branch`` and ``step``
+    (dimension scales of the same length as ``point``) are not taken for per-point columns
+    (they were, and load_bifurcation then had two ``branch`` columns and plot_bifurcation
+    failed: "cannot reindex on an axis with duplicate labels")."""
+    cli = require_cli()
+    text = (REPO / "tests" / "engine" / "data" / "bifurcation_flat.yaml").read_text()
+    study = tmp_path / "two_points.yaml"
+    study.write_text(text + "sweep:\n  grid:\n    section.nonlinear.alpha.cubic: [40.0, 60.0]\n")
+    out = tmp_path / "out"
+    proc = subprocess.run([str(cli), "run", str(study), "-o", str(out), "-j", "2"],
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    df = ws.load_bifurcation(out)
+    assert df.columns.is_unique
+    assert len(df) == 8
+    assert list(df["point"]) == [0] * 4 + [1] * 4
+    assert list(df["branch"]) == ["up", "up", "down", "down"] * 2
+    assert list(df["step"]) == [0, 1] * 4
+    csv = pd.read_csv(out / "bifurcation.csv", float_precision="round_trip")
+    assert list(df["status"]) == list(csv["status"])
+    ws.plot_bifurcation(out, out=tmp_path / "map.png")
+    assert (tmp_path / "map.png").stat().st_size > 0

@@ -53,8 +53,14 @@ def is_dimension_only(dset) -> bool:
 
 
 def dimension_of(dset) -> str | None:
-    """Name of the (first) dimension scale attached to a 1-D dataset, or None."""
+    """Name of the (first) dimension scale attached to a 1-D dataset (a dimension scale itself,
+    a netCDF coordinate variable such as ``branch``, lies on its own dimension), or None."""
     try:
+        if decode(dset.attrs.get("CLASS", b"")) == "DIMENSION_SCALE":
+            name = decode(dset.attrs.get("NAME", b""))
+            if name.startswith(NC_DIM_ONLY) or not name:
+                return dset.name.rsplit("/", 1)[-1]
+            return name
         dims = dset.dims
         if len(dims) == 0 or len(dims[0]) == 0:
             return None
