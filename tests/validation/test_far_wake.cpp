@@ -34,6 +34,21 @@ struct Record final : Observer {
     }
 };
 
+// The vortex count of a record, sample by sample.
+struct Count final : Observer {
+    std::vector<double> t;
+    std::vector<std::int64_t> n;
+    void history(const HistorySample& s) override {
+        t.push_back(s.time), n.push_back(s.n_vortices);
+    }
+    void wake(const WakeSnapshot&) override {}
+    std::int64_t at(double time) const {
+        for (std::size_t k = 0; k < t.size(); ++k)
+            if (t[k] >= time - 1e-9) return n[k];
+        return n.back();
+    }
+};
+
 CaseSpec seed_case(double u, double far_distance, int skip = FarWakeSpec{}.skip,
                    int max_vortices = 0) {
     CaseSpec c;
@@ -243,19 +258,6 @@ TEST_CASE("far-wake amalgamation over opposite signs: moments kept, count bounde
 // 15 (measured: see docs/numerics.md).
 TEST_CASE("far wake: the vortex count of an oscillating aeroelastic record stays bounded",
           "[validation][far_wake]") {
-    struct Count final : Observer {
-        std::vector<double> t;
-        std::vector<std::int64_t> n;
-        void history(const HistorySample& s) override {
-            t.push_back(s.time), n.push_back(s.n_vortices);
-        }
-        void wake(const WakeSnapshot&) override {}
-        std::int64_t at(double time) const {
-            for (std::size_t k = 0; k < t.size(); ++k)
-                if (t[k] >= time - 1e-9) return n[k];
-            return n.back();
-        }
-    };
     std::int64_t grew[2];
     for (const int skip : {0, 2}) {
         CaseSpec c = seed_case(23.0, 5.0, skip);
@@ -359,14 +361,6 @@ TEST_CASE("far-wake budget: moments kept, at most M beyond the distance, least c
 // near part's count changes with the local convection speed).
 TEST_CASE("far wake with a vortex budget: the count is constant after the fill",
           "[validation][far_wake]") {
-    struct Count final : Observer {
-        std::vector<double> t;
-        std::vector<std::int64_t> n;
-        void history(const HistorySample& s) override {
-            t.push_back(s.time), n.push_back(s.n_vortices);
-        }
-        void wake(const WakeSnapshot&) override {}
-    };
     CaseSpec c = seed_case(23.0, 3.0, 2, 160);
     c.solver.t_end = 6.0, c.solver.kernel = KernelKind::direct;
     Count count;
