@@ -194,6 +194,14 @@ Moments moments(const std::vector<double>& x, const std::vector<double>& z,
     }
     return m;
 }
+
+// Sum G and sum G z kept to 1e-14 of sum |G| and sum |G| |z| (exact conservation, a few ulps per
+// merge).
+void check_moments_kept(const Moments& a, const Moments& b) {
+    CHECK(std::abs(b.G - a.G) <= 1e-14 * a.absG);
+    CHECK(std::abs(b.Gx - a.Gx) <= 1e-14 * a.absGr);
+    CHECK(std::abs(b.Gz - a.Gz) <= 1e-14 * a.absGr);
+}
 } // namespace
 
 // The default method (skip > 0): a vortex merges with the nearest earlier vortex of its sign
@@ -216,9 +224,7 @@ TEST_CASE("far-wake amalgamation over opposite signs: moments kept, count bounde
             m = amalgamate_far_wake(x.data(), z.data(), g.data(), m, {0.5, 0.0}, {1.0, 0.0}, 1.0,
                                     spec);
             const Moments b = moments(x, z, g, m);
-            CHECK(std::abs(b.G - a.G) <= 1e-14 * a.absG);
-            CHECK(std::abs(b.Gx - a.Gx) <= 1e-14 * a.absGr);
-            CHECK(std::abs(b.Gz - a.Gz) <= 1e-14 * a.absGr);
+            check_moments_kept(a, b);
         }
         INFO("vortices " << n0 << " -> " << m);
         CHECK(m < n0 / 4);
@@ -325,9 +331,7 @@ TEST_CASE("far-wake budget: moments kept, at most M beyond the distance, least c
             m = amalgamate_far_wake(x.data(), z.data(), g.data(), m, {0.5, 0.0}, {1.0, 0.0}, 1.0,
                                     spec);
             const Moments b = moments(x, z, g, m);
-            CHECK(std::abs(b.G - a.G) <= 1e-14 * a.absG);
-            CHECK(std::abs(b.Gx - a.Gx) <= 1e-14 * a.absGr);
-            CHECK(std::abs(b.Gz - a.Gz) <= 1e-14 * a.absGr);
+            check_moments_kept(a, b);
             CHECK(beyond(x, m) == 160);
             // a merge of one sign only: both signs keep vortices, none changed sign
             std::size_t pos_after = 0;
