@@ -79,6 +79,8 @@ std::string restart_conflict(const CaseSpec& previous, const Checkpoint& c, cons
     check("solver.far_wake.spacing", ps.far_wake.spacing, ns.far_wake.spacing, wake);
     check("solver.far_wake.skip", static_cast<double>(ps.far_wake.skip),
           static_cast<double>(ns.far_wake.skip), wake);
+    check("solver.far_wake.max_vortices", static_cast<double>(ps.far_wake.max_vortices),
+          static_cast<double>(ns.far_wake.max_vortices), wake);
     if (!why.empty()) return why;
     if (std::llround(ns.t_end / ns.dt) <= c.step)
         return "solver.t_end = " + text(ns.t_end) + " s is not after the checkpoint's time " +

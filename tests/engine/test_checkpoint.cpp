@@ -290,6 +290,9 @@ TEST_CASE("checkpoint: restarts that make the state meaningless are refused, nam
     SECTION("far wake") {
         next.solver.far_wake.distance = 5.0, key = "solver.far_wake.distance";
     }
+    SECTION("far wake's vortex budget") {
+        next.solver.far_wake.max_vortices = 160, key = "solver.far_wake.max_vortices";
+    }
     SECTION("t_end not after") {
         next.solver.t_end = 0.2, key = "solver.t_end";
     }
