@@ -13,25 +13,35 @@ bool same_sign(double a, double b) {
     return (a >= 0.0) == (b >= 0.0) || a == 0.0 || b == 0.0;
 }
 
-// The candidate of output vortex j: the nearest earlier vortex of its sign over at most `skip`
-// of the opposite sign (skip 0: the neighbour alone); j itself when there is none.
-std::size_t candidate(const double* gamma, std::size_t j, std::size_t skip) {
-    std::size_t c = j - 1;
-    for (std::size_t k = 0; k < skip && c > 0 && !same_sign(gamma[c], gamma[j]); ++k) --c;
-    return same_sign(gamma[c], gamma[j]) ? c : j;
+// The candidate of a vortex of strength g stored after the vortices [0, w), w > 0: the nearest
+// of them of its sign over at most `skip` of the opposite sign (skip 0: the neighbour alone);
+// w when there is none. Merging opposite signs (at |G| weights, beyond 4 distances) was tried
+// and rejected: it breaks the first moment and moved the loads near flutter by 4 % RMS
+// (docs/numerics.md).
+std::size_t candidate(const double* gamma, std::size_t w, double g, std::size_t skip) {
+    std::size_t c = w - 1;
+    for (std::size_t k = 0; k < skip && c > 0 && !same_sign(gamma[c], g); ++k) --c;
+    return same_sign(gamma[c], g) ? c : w;
 }
 
-// Vortex b merged into a: the sum of the circulations at their circulation-weighted centroid.
+// Chords behind the trailing edge te along the unit free-stream direction e.
+double xi_of(double x, double z, std::complex<double> te, std::complex<double> e, double chord) {
+    return std::real((std::complex<double>(x, z) - te) * std::conj(e)) / chord;
+}
+
+// The circulation-weighted centroid of a and b (their midpoint when both are zero: no moment to
+// keep).
+std::complex<double> centroid(double ga, double xa, double za, double gb, double xb, double zb) {
+    const double g = ga + gb;
+    if (g != 0.0) return {(ga * xa + gb * xb) / g, (ga * za + gb * zb) / g};
+    return {0.5 * (xa + xb), 0.5 * (za + zb)};
+}
+
+// Vortex b merged into a: the sum of the circulations at their centroid.
 void merge_into(double* x, double* z, double* gamma, std::size_t a, double xb, double zb,
                 double gb) {
-    const double ga = gamma[a], g = ga + gb;
-    if (g != 0.0) {
-        x[a] = (ga * x[a] + gb * xb) / g;
-        z[a] = (ga * z[a] + gb * zb) / g;
-    } else { // both zero: no moment to keep
-        x[a] = 0.5 * (x[a] + xb), z[a] = 0.5 * (z[a] + zb);
-    }
-    gamma[a] = g;
+    const std::complex<double> m = centroid(gamma[a], x[a], z[a], gb, xb, zb);
+    x[a] = m.real(), z[a] = m.imag(), gamma[a] += gb;
 }
 
 // The budget (max_vortices > 0): while more than max_vortices vortices lie beyond D, merge the
@@ -48,9 +58,7 @@ std::size_t amalgamate_to_budget(double* x, double* z, double* gamma, std::size_
     const double D = spec.distance;
     const std::size_t skip = static_cast<std::size_t>(std::max(spec.skip, 0));
     const std::size_t budget = static_cast<std::size_t>(spec.max_vortices);
-    auto beyond = [&](std::size_t j) {
-        return std::real((std::complex<double>(x[j], z[j]) - te) * std::conj(e)) / chord > D;
-    };
+    auto beyond = [&](std::size_t j) { return xi_of(x[j], z[j], te, e, chord) > D; };
     std::size_t far = 0;
     for (std::size_t j = 0; j < n; ++j) far += beyond(j) ? 1 : 0;
     while (far > budget) {
@@ -58,14 +66,12 @@ std::size_t amalgamate_to_budget(double* x, double* z, double* gamma, std::size_
         double e_best = std::numeric_limits<double>::infinity();
         for (std::size_t j = 1; j < n; ++j) {
             if (!beyond(j)) continue;
-            const std::size_t c = candidate(gamma, j, skip);
+            const std::size_t c = candidate(gamma, j, gamma[j], skip);
             if (c == j || !beyond(c)) continue;
             const double ga = gamma[c], gb = gamma[j], g = ga + gb;
             const double dx = x[j] - x[c], dz = z[j] - z[c];
             const double reduced = g != 0.0 ? std::abs(ga * gb / g) : 0.0;
-            const double cx = g != 0.0 ? (ga * x[c] + gb * x[j]) / g : 0.5 * (x[c] + x[j]);
-            const double cz = g != 0.0 ? (ga * z[c] + gb * z[j]) / g : 0.5 * (z[c] + z[j]);
-            const double r = std::abs(std::complex<double>(cx, cz) - te);
+            const double r = std::abs(centroid(ga, x[c], z[c], gb, x[j], z[j]) - te);
             const double err = reduced * (dx * dx + dz * dz) / (r * r * r);
             if (err < e_best) e_best = err, best = j, best_c = c;
         }
@@ -88,27 +94,17 @@ std::size_t amalgamate_far_wake(double* x, double* z, double* gamma, std::size_t
     if (spec.max_vortices > 0) return amalgamate_to_budget(x, z, gamma, n, te, e, chord, spec);
     const double D = spec.distance;
     const std::size_t skip = static_cast<std::size_t>(std::max(spec.skip, 0));
-    auto xi_of = [&](double px, double pz) {
-        return std::real((std::complex<double>(px, pz) - te) * std::conj(e)) / chord;
-    };
     std::size_t w = 0; // next output slot
     for (std::size_t j = 0; j < n; ++j) {
         const double xj = x[j], zj = z[j], gj = gamma[j];
-        const double xi = xi_of(xj, zj);
-        if (xi > D && w > 0) {
-            // The candidate: the nearest earlier output vortex of gj's sign, over at most
-            // `skip` vortices of the opposite sign (skip 0: the neighbour alone). Merging
-            // opposite signs (at |G| weights, beyond 4 distances) was tried and rejected: it
-            // breaks the first moment and moved the loads near flutter by 4 % RMS
-            // (docs/numerics.md).
-            std::size_t c = w - 1;
-            for (std::size_t k = 0; k < skip && c > 0 && !same_sign(gamma[c], gj); ++k) --c;
-            const double gc = gamma[c];
-            const double xi_c = xi_of(x[c], z[c]);
+        const double xi = xi_of(xj, zj, te, e, chord);
+        const std::size_t c = xi > D && w > 0 ? candidate(gamma, w, gj, skip) : w;
+        if (c < w) {
+            const double xi_c = xi_of(x[c], z[c], te, e, chord);
             const double xm = std::min(xi, xi_c);
             const double s = spec.spacing * chord * (xm / D) * (xm / D);
             const double dx = xj - x[c], dz = zj - z[c];
-            if (xi_c > D && same_sign(gc, gj) && dx * dx + dz * dz < s * s) {
+            if (xi_c > D && dx * dx + dz * dz < s * s) {
                 merge_into(x, z, gamma, c, xj, zj, gj);
                 continue;
             }
